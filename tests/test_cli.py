@@ -80,10 +80,16 @@ def test_overlap_policy_halves_then_fails(tmp_path):
 
     sc = wallsd.Scene.from_dict({
         "spheres": {"positions": [[0, 0, 0], [2.2, 0, 0]], "radius": 1.0, "forces": [[50, 0, 0], [-50, 0, 0]]},
-        "run": {"dt": 1.0, "steps": 5},
+        "run": {"dt": 1.0, "steps": 5, "integrator": "euler"},
     })
     with pytest.raises(OverlapError, match="spheres 0 and 1"):
         wallsd.Simulation(sc).run()
+    # the adaptive integrator shortens the steps as the gap closes, then gives up the same way
+    sc = sc.replace(run=sc.run.__class__(dt=1.0, steps=200, integrator="rk2"))
+    sim = wallsd.Simulation(sc)
+    with pytest.raises(OverlapError, match="spheres 0 and 1"):
+        sim.run()
+    assert sim.stats["rejected_overlap"] > 0
 
 
 def test_file_errors_are_clean(tmp_path, monkeypatch, capsys):

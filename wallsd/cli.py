@@ -30,7 +30,7 @@ def _scene(path):
 
 def _cmd_run(args) -> int:
     from .integrate import State
-    from .io.hdf5 import H5Writer, read_checkpoint, read_scene_dict
+    from .io.hdf5 import H5Writer, read_scene_dict, read_state
     from .simulation import ProgressWriter, Simulation
 
     scene = _scene(args.scene)
@@ -56,8 +56,7 @@ def _cmd_run(args) -> int:
                 f"--resume: {str(out)!r} was written by a different scene; resume with the same "
                 "scene (only [run] steps, the output path and the name may change) or write to a new --output"
             )
-        pos, t, step = read_checkpoint(out)
-        state = State(pos, t, step)
+        state = read_state(out)
     elif out.exists() and not (args.overwrite or args.scene is None):
         raise SceneError(
             f"output file {str(out)!r} exists; pass --resume to continue that run, --overwrite "

@@ -58,18 +58,15 @@ def near_pairs(positions: np.ndarray, radii: np.ndarray, max_gap: float, period:
     return i[keep], j[keep], rvec[keep], r[keep], xi[keep]
 
 
-def repulsion_forces(positions: np.ndarray, radii: np.ndarray, F0: float, tau: float,
-                     period: float | None = None) -> np.ndarray:
-    """Repulsive forces on each sphere, (N, 3) [force].
+def repulsion_pairs(positions: np.ndarray, radii: np.ndarray, F0: float, tau: float,
+                    period: float | None = None):
+    """The repulsive pair forces: (i, j, rvec, fj), ``fj`` (P, 3) [force] the force on sphere j
+    from sphere i (on i it is -fj), ``rvec`` (P, 3) the minimum-image vector from i to j.
 
     Raises OverlapError if two spheres touch or overlap (the force is infinite there).
     """
-    n = len(radii)
-    f = np.zeros((n, 3))
     i, j, rvec, r, xi = near_pairs(positions, radii, REPULSION_RANGE / tau, period)
-    if len(i) == 0:
-        return f
-    if (xi <= 0).any():
+    if len(i) and (xi <= 0).any():
         k = int(np.argmin(xi))
         raise OverlapError(
             f"spheres {i[k]} and {j[k]} overlap or touch: scaled gap {xi[k]:.3g}; the repulsive "
@@ -77,6 +74,17 @@ def repulsion_forces(positions: np.ndarray, radii: np.ndarray, F0: float, tau: f
         )
     mag = F0 * tau * np.exp(-tau * xi) / (-np.expm1(-tau * xi))
     fj = (mag / r)[:, None] * rvec  # pushes j away from i
+    return i, j, rvec, fj
+
+
+def repulsion_forces(positions: np.ndarray, radii: np.ndarray, F0: float, tau: float,
+                     period: float | None = None) -> np.ndarray:
+    """Repulsive forces on each sphere, (N, 3) [force].
+
+    Raises OverlapError if two spheres touch or overlap (the force is infinite there).
+    """
+    f = np.zeros((len(radii), 3))
+    i, j, _, fj = repulsion_pairs(positions, radii, F0, tau, period)
     np.add.at(f, j, fj)
     np.add.at(f, i, -fj)
     return f

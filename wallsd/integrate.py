@@ -1,7 +1,8 @@
 """Time steppers and the overlap policy.
 
-Non-Brownian Stokesian dynamics is ``dx/dt = U(x)``. This layer holds the explicit
-forward-Euler step with a documented overlap policy. A step is *rejected* when, at its end,
+Non-Brownian Stokesian dynamics is ``dx/dt = U(x)``. This layer holds Heun's method
+(`heun_step`: second order, adaptive, error-controlled; the default) and the fixed-step forward
+Euler method (`euler_step`), with one overlap policy. A step is *rejected* when, at its end,
 
 * two spheres touch, overlap or pass through each other during the step (straight-line
   paths), or their scaled gap ``(r - a_i - a_j)/a_mean`` is below
@@ -9,9 +10,10 @@ forward-Euler step with a documented overlap policy. A step is *rejected* when, 
 * the gap of a close pair shrank by more than the factor `MAX_SHRINK` in one step (the step is
   too long to resolve the approach);
 
-a rejected step is redone as 2, 4, ... sub-steps (velocities re-evaluated at each), up to
-`MAX_HALVINGS` halvings; if it still fails, `OverlapError` says which spheres and what to do.
-Nothing is ever silently clipped.
+Euler redoes a rejected step as 2, 4, ... sub-steps (velocities re-evaluated at each), up to
+`MAX_HALVINGS` halvings; Heun retries with a shorter step (and also rejects steps whose error
+estimate exceeds the tolerance). If nothing works, `OverlapError` says which spheres and what
+to do. Nothing is ever silently clipped; rejections are counted in the run's diagnostics.
 """
 
 from __future__ import annotations
@@ -26,6 +28,8 @@ from .forces import near_pairs
 MAX_HALVINGS = 8
 GAP_FLOOR = 1e-10
 MAX_SHRINK = 10.0
+#: Heun: steps shorter than dt_max / 2^MIN_STEP_HALVINGS are not taken (OverlapError instead).
+MIN_STEP_HALVINGS = 20
 
 
 @dataclass(frozen=True)
@@ -37,11 +41,16 @@ class State:
     positions : (N, 3) float [length]
     time : float [time]
     step : int, number of completed steps
+    dt : float or None [time], the step the adaptive integrator proposes next
+    far_ref : (N, 3) or None, the configuration at which the cached far field was last built
+        (multiple time stepping); stored with the checkpoint so that a resumed run is exact
     """
 
     positions: np.ndarray
     time: float = 0.0
     step: int = 0
+    dt: float | None = None
+    far_ref: np.ndarray | None = None
 
 
 def _swept_overlap(x_old: np.ndarray, x_new: np.ndarray, radii: np.ndarray, period=None):
@@ -140,4 +149,89 @@ def euler_step(velocity_fn, state: State, radii: np.ndarray, dt: float, U0: np.n
     raise OverlapError(
         f"{who}: {reason} at t = {state.time:.6g} even with the step split into "
         f"{sub // 2} sub-steps (dt = {dt:g}); {advice}"
+    )
+
+
+def heun_step(velocity_fn, state: State, radii: np.ndarray, dt: float, tol: float,
+              U0: np.ndarray | None = None, *, dt_max: float | None = None, advice: str = "reduce dt",
+              cell=None, stats: dict | None = None):
+    """One accepted step of Heun's method (explicit trapezoid, second order) with the embedded
+    forward-Euler error estimate and the overlap policy of this module.
+
+    The local error estimate of a step ``h`` is ``err = (h/2) max_i |U(x_e) - U(x_0)|`` (the
+    distance between the Euler and the Heun end points, the larger of the two per sphere). A
+    step is accepted when ``err <= tol`` and neither end point breaks the overlap policy;
+    otherwise it is retried with ``h * max(0.2, 0.9 sqrt(tol/err))`` (error) or ``h/2``
+    (overlap policy). The next step is proposed as ``h * min(2, 0.9 sqrt(tol/err))``, capped
+    at ``dt_max``. A step below ``dt_max / 2^MIN_STEP_HALVINGS`` is never taken: then
+    `OverlapError` (spheres driven into contact approach it in ever shorter steps).
+
+    Parameters
+    ----------
+    velocity_fn : callable(positions) -> (N, 3) velocities
+    state : State
+    radii : (N,) float
+    dt : float [time], the step to try first
+    tol : float [length], largest accepted local error of any sphere
+    U0 : (N, 3) or None, the velocities at ``state`` if already known
+    dt_max : float or None [time], cap of the proposed next step (default: no cap)
+    cell : SlitCell or None (walls: minimum image, wall gaps, wrap into 0 <= x < L)
+    stats : dict or None, counters ``rejected_error``, ``rejected_overlap``, ``solves`` are
+        incremented in it
+
+    Returns
+    -------
+    new_state : State (time advanced by the accepted step h)
+    velocities : (N, 3), the velocities at the start of the step
+    h : float, the accepted step
+    dt_next : float, the proposed next step
+    """
+    st = stats if stats is not None else {}
+    for k in ("rejected_error", "rejected_overlap", "solves"):
+        st.setdefault(k, 0)
+    if U0 is None:
+        U0 = velocity_fn(state.positions)
+        st["solves"] += 1
+    if not np.all(np.isfinite(U0)):
+        raise OverlapError(f"non-finite velocity at t = {state.time:.6g}; the configuration is broken")
+    x0 = state.positions
+    h = float(dt)
+    h_min = (dt if dt_max is None else dt_max) * 2.0 ** (-MIN_STEP_HALVINGS)
+    last = None
+    while h >= h_min:
+        xe = x0 + h * U0
+        problem = _step_problem(x0, xe, radii, cell)
+        if problem is None:
+            U1 = velocity_fn(cell.wrap(xe) if cell is not None else xe)
+            st["solves"] += 1
+            if not np.all(np.isfinite(U1)):
+                raise OverlapError(f"non-finite velocity at t = {state.time + h:.6g}; the configuration is broken")
+            xh = x0 + 0.5 * h * (U0 + U1)
+            problem = _step_problem(x0, xh, radii, cell)
+            if problem is None:
+                err = 0.5 * h * float(np.sqrt(((U1 - U0) ** 2).sum(axis=1)).max())
+                if err <= tol:
+                    fac = 2.0 if err == 0 else min(2.0, 0.9 * np.sqrt(tol / err))
+                    nxt = h * fac
+                    if dt_max is not None:
+                        nxt = min(nxt, dt_max)
+                    if cell is not None:
+                        xh = cell.wrap(xh)
+                    return State(xh, state.time + h, state.step + 1), U0, h, nxt
+                st["rejected_error"] += 1
+                h *= max(0.2, 0.9 * np.sqrt(tol / err))
+                continue
+        last = problem
+        st["rejected_overlap"] += 1
+        h *= 0.5
+    if last is None:
+        raise OverlapError(
+            f"the error control could not meet [run] tolerance = {tol:g} at t = {state.time:.6g} even with "
+            f"the step reduced to {h:.3g} (from dt = {dt:g}); raise the tolerance or {advice}"
+        )
+    (a, b), reason = last
+    who = f"spheres {a} and {b}" if b >= 0 else f"sphere {a}"
+    raise OverlapError(
+        f"{who}: {reason} at t = {state.time:.6g} even with the step reduced to {h:.3g} "
+        f"(from dt = {dt:g}); {advice}"
     )

@@ -151,6 +151,59 @@ def far_field_matrix(scene: Scene, dofs: DofMap) -> np.ndarray:
     return wall_corrected_mobility(s.positions, s.radii, dofs, walls_for_scene(scene.walls))
 
 
+class FarFieldCache:
+    """Multiple time stepping: reuse the far-field grand mobility between nearby configurations.
+
+    The far-field matrix (M-infinity, or between walls the wall-corrected mobility) and its
+    inverse are rebuilt only when some sphere has moved more than ``refresh`` [length] relative
+    to the mean displacement of all spheres since the last build (a common translation along the
+    walls changes the far field only through the patch discretisation, which is uniform in x).
+    ``refresh = 0`` rebuilds at every call. Lubrication and forces are never cached.
+
+    Attributes
+    ----------
+    builds : int, number of far-field builds; calls : int, number of requests
+    """
+
+    def __init__(self, refresh: float = 0.0):
+        self.refresh = float(refresh)
+        self.builds = 0
+        self.calls = 0
+        self._key = None
+        self._ref = None
+        self._M = None
+        self._Minv = None
+
+    def _stale(self, scene: Scene, dofs: DofMap) -> bool:
+        x = scene.spheres.positions
+        if self._ref is None or self._key != (dofs.level, dofs.symmetry, x.shape) or self.refresh <= 0:
+            return True
+        d = x - self._ref
+        if scene.walls is not None:
+            L = float(scene.walls.period)
+            d[:, 0] -= L * np.round(d[:, 0] / L)
+        d -= d.mean(axis=0)
+        return float(np.sqrt((d * d).sum(axis=1)).max()) > self.refresh
+
+    def matrix(self, scene: Scene, dofs: DofMap) -> np.ndarray:
+        """The far-field grand mobility (possibly from an earlier, nearby configuration)."""
+        self.calls += 1
+        if self._stale(scene, dofs):
+            self._M = far_field_matrix(scene, dofs)
+            self._Minv = None
+            self._ref = np.array(scene.spheres.positions)
+            self._key = (dofs.level, dofs.symmetry, self._ref.shape)
+            self.builds += 1
+        return self._M
+
+    def inverse(self, scene: Scene, dofs: DofMap) -> np.ndarray:
+        """Its inverse (SPD), computed once per build."""
+        M = self.matrix(scene, dofs)
+        if self._Minv is None:
+            self._Minv = spd_inverse(M, "the far-field grand mobility")
+        return self._Minv
+
+
 def _lubrication(scene: Scene, dofs: DofMap) -> np.ndarray:
     from .lubrication import lubrication_correction
 
@@ -158,13 +211,15 @@ def _lubrication(scene: Scene, dofs: DofMap) -> np.ndarray:
                                   _period(scene))
 
 
-def resistance_matrix(scene: Scene, plan: Plan | None = None) -> np.ndarray:
-    """``R = (M-infinity)^-1 (+ sum over close pairs of R2B - R2B_inf when lubrication is on)``,
-    laid out by the plan's DofMap; (n, n) symmetric positive definite."""
+def resistance_matrix(scene: Scene, plan: Plan | None = None, far: FarFieldCache | None = None) -> np.ndarray:
+    """``R = (M-infinity)^-1 (+ sum over close pairs of R2B - R2B_inf when lubrication is on,
+    + the particle-wall corrections between walls)``, laid out by the plan's DofMap; (n, n)
+    symmetric. ``far`` reuses the far-field inverse (multiple time stepping)."""
     plan = plan or make_plan(scene, route="resistance")
-    s = scene.spheres
-    M = far_field_matrix(scene, plan.dofs)
-    R = spd_inverse(M, "the far-field grand mobility")
+    if far is None:
+        R = spd_inverse(far_field_matrix(scene, plan.dofs), "the far-field grand mobility")
+    else:
+        R = far.inverse(scene, plan.dofs).copy()
     if scene.lubrication is not None:
         R += _lubrication(scene, plan.dofs)
     return R
@@ -271,7 +326,7 @@ def wall_forces_reciprocal(scene: Scene, F, L, S) -> np.ndarray:
     return out
 
 
-def solve(scene: Scene, *, route: str | None = None) -> Solution:
+def solve(scene: Scene, *, route: str | None = None, far: FarFieldCache | None = None) -> Solution:
     """Solve the Stokes problem of one configuration.
 
     Free spheres (not listed in ``spheres.fixed``) carry their external force and torque
@@ -290,13 +345,19 @@ def solve(scene: Scene, *, route: str | None = None) -> Solution:
     scene : Scene
     route : {"mobility", "resistance"} or None
         Override the automatic route (mobility route = M directly, only without lubrication).
+    far : FarFieldCache or None
+        Reuse the far-field matrix of a nearby configuration (multiple time stepping; the
+        `Simulation` passes one built from ``[numerics] far_field_refresh``).
 
     Returns
     -------
     Solution (sign conventions in this module's docstring)
     """
     plan = make_plan(scene, route=route)
-    A = far_field_matrix(scene, plan.dofs) if plan.route == "mobility" else resistance_matrix(scene, plan)
+    if plan.route == "mobility":
+        A = far_field_matrix(scene, plan.dofs) if far is None else far.matrix(scene, plan.dofs)
+    else:
+        A = resistance_matrix(scene, plan, far)
     if scene.walls is None:
         U, Om, S, F, L, diag = _core(scene, plan, A, _ambient(scene))
         return Solution(U, Om, S, F, L, plan, diag)

@@ -319,12 +319,20 @@ class Lubrication:
     cutoff : float [1], pairs with ``gap / a_mean < cutoff`` are corrected. The default 2.0
         (r < 4a for equal spheres) leaves out corrections below 0.2 % of the pair resistance
         (benchmarks/lubrication.py).
+    walls : bool, between walls also correct each sphere near a wall (exact sphere-plane
+        resistance minus its far field; `wallsd.wall_lubrication`)
+    wall_cutoff : float [1], spheres with ``wall gap / a < wall_cutoff`` get the wall correction
     """
 
     cutoff: float = 2.0
+    walls: bool = True
+    wall_cutoff: float = 2.0
 
     def __post_init__(self):
         _number(self.cutoff, "[lubrication] cutoff", positive=True)
+        if not isinstance(self.walls, bool):
+            raise SceneError(f"[lubrication] walls: expected true or false, got {self.walls!r}")
+        _number(self.wall_cutoff, "[lubrication] wall_cutoff", positive=True)
 
 
 @dataclass(frozen=True)
@@ -338,14 +346,22 @@ class Numerics:
     symmetry : {"auto", "none", "monolayer"}
         "auto" uses the monolayer reduction when the scene allows it (all centres at z = 0,
         in-plane forcing and flow); "monolayer" demands it (error otherwise); "none" never.
+    far_field_refresh : float [length], multiple time stepping: the far-field grand mobility (the
+        expensive, slowly varying part: M-infinity or the wall-corrected mobility, and its
+        inverse) is rebuilt only when some sphere has moved more than this relative to the
+        spheres' mean displacement since the last build; lubrication, interparticle forces and
+        the particle-wall corrections are evaluated at every configuration. 0 (default) rebuilds
+        it every time (exact).
     """
 
     level: str = "FTS"
     symmetry: str = "auto"
+    far_field_refresh: float = 0.0
 
     def __post_init__(self):
         _choice(self.level, ("FTS", "FT"), "[numerics] level")
         _choice(self.symmetry, ("auto", "none", "monolayer"), "[numerics] symmetry")
+        _number(self.far_field_refresh, "[numerics] far_field_refresh", nonneg=True)
 
 
 @dataclass(frozen=True)
@@ -354,19 +370,32 @@ class Run:
 
     Attributes
     ----------
-    dt : float [time], time step
-    steps : int, number of steps
+    dt : float [time], time step (the fixed step of "euler", the first and largest step of "rk2")
+    steps : int, number of steps (accepted steps for "rk2")
     output : str, HDF5 file written (relative to the working directory)
     output_every : int, write a frame every this many steps
+    integrator : {"rk2", "euler"}; "rk2" (default) is Heun's second-order method with the
+        embedded Euler error estimate controlling the step, "euler" the fixed-step first-order
+        method (`wallsd.integrate`)
+    tolerance : float [length], "rk2": largest accepted local error of any sphere per step
+    duration : float or None [time], stop at this time (the last step is shortened to land on it)
+        instead of after ``steps`` steps
     """
 
     dt: float = 0.05
     steps: int = 100
     output: str = "wallsd_run.h5"
     output_every: int = 1
+    integrator: str = "rk2"
+    tolerance: float = 1e-3
+    duration: float | None = None
 
     def __post_init__(self):
         _number(self.dt, "[run] dt", positive=True)
+        _choice(self.integrator, ("rk2", "euler"), "[run] integrator")
+        _number(self.tolerance, "[run] tolerance", positive=True)
+        if self.duration is not None:
+            _number(self.duration, "[run] duration", positive=True)
         object.__setattr__(self, "steps", _number(self.steps, "[run] steps", nonneg=True, integer=True))
         object.__setattr__(
             self, "output_every", _number(self.output_every, "[run] output_every", positive=True, integer=True)
@@ -561,7 +590,7 @@ class Scene:
                 raise SceneError(f"[interparticle] kind = 'none' but parameters {sorted(t)} given; remove them")
         lub = None
         if "lubrication" in d:
-            _check_keys(d["lubrication"], ("enabled", "cutoff"), "[lubrication]")
+            _check_keys(d["lubrication"], ("enabled", "cutoff", "walls", "wall_cutoff"), "[lubrication]")
             t = dict(d["lubrication"])
             enabled = t.pop("enabled", True)
             if not isinstance(enabled, bool):

@@ -5,12 +5,13 @@ from __future__ import annotations
 import logging
 import sys
 import time as _time
+from dataclasses import replace
 
 import numpy as np
 
-from .integrate import State, euler_step
+from .integrate import State, euler_step, heun_step
 from .plan import make_plan
-from .resistance import solve
+from .resistance import FarFieldCache, solve
 from .scene import Scene
 
 log = logging.getLogger(__name__)
@@ -66,6 +67,11 @@ class Simulation:
         self.writers = list(writers)
         self.state = state or State(np.array(scene.spheres.positions), 0.0, 0)
         self.last_solution = None
+        self.far = FarFieldCache(scene.numerics.far_field_refresh)
+        if self.state.far_ref is not None:
+            # resumed run: rebuild the cached far field where the interrupted run had built it
+            self.far.matrix(scene.with_positions(self.state.far_ref), self.plan.dofs)
+        self.stats = {"solves": 0, "rejected_error": 0, "rejected_overlap": 0}
 
     @property
     def _cell(self):
@@ -86,24 +92,48 @@ class Simulation:
         return "reduce dt (the repulsion range is 1/tau; steps must resolve it)"
 
     def _solve_at(self, positions):
-        return solve(self.scene.with_positions(positions))
+        return solve(self.scene.with_positions(positions), far=self.far)
+
+    def _done(self, target) -> bool:
+        d = self.scene.run.duration
+        if d is not None:
+            return self.state.time >= d * (1 - 1e-12)
+        return self.state.step >= target
 
     def run(self, steps: int | None = None) -> State:
-        """Advance ``steps`` steps (default: the scene's ``[run] steps`` minus those done)."""
+        """Advance ``steps`` steps (default: the scene's ``[run] steps`` minus those done, or up
+        to ``[run] duration``)."""
         sc = self.scene
-        target = sc.run.steps if steps is None else self.state.step + steps
+        run = sc.run
+        target = run.steps if steps is None else self.state.step + steps
         radii = sc.spheres.radii
 
         def velocity(p):
             return self._solve_at(p).velocities
 
         try:
-            while self.state.step < target:
+            while not self._done(target):
                 sol = self._solve_at(self.state.positions)
+                self.stats["solves"] += 1
                 for w in self.writers:
                     w.frame(self.state, sol)
-                self.state, _ = euler_step(velocity, self.state, radii, sc.run.dt, U0=sol.velocities,
-                                           advice=self._advice, cell=self._cell)
+                h = run.dt
+                if run.integrator == "euler":
+                    if run.duration is not None:
+                        h = min(h, run.duration - self.state.time)
+                    new, _ = euler_step(velocity, self.state, radii, h, U0=sol.velocities,
+                                        advice=self._advice, cell=self._cell)
+                else:
+                    h = self.state.dt or run.dt
+                    if run.duration is not None:
+                        h = min(h, run.duration - self.state.time)
+                    new, _, _, nxt = heun_step(velocity, self.state, radii, h, run.tolerance, U0=sol.velocities,
+                                               dt_max=run.dt, advice=self._advice, cell=self._cell,
+                                               stats=self.stats)
+                    new = replace(new, dt=nxt)
+                if self.far._ref is not None and self.far.refresh > 0:
+                    new = replace(new, far_ref=np.array(self.far._ref))
+                self.state = new
                 for w in self.writers:
                     w.checkpoint(self.state)
             final = self._solve_at(self.state.positions)
@@ -113,4 +143,5 @@ class Simulation:
         finally:
             for w in self.writers:
                 w.close()
+        self.stats["far_field_builds"] = self.far.builds
         return self.state

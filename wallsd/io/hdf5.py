@@ -11,7 +11,9 @@ Layout::
     /frames/stresslets    (T, N, 3, 3)  [force length]   (FTS level only)
     /frames/wall_forces   (T, 2, 3)     [force]  excess per period, bottom/top (walls only)
     /frames/wall_velocities (T, 2, 3)   [velocity] bottom/top (walls only)
-    /checkpoint           attrs: time, step; dataset positions (N, 3), rewritten every step
+    /checkpoint           attrs: time, step, dt (next adaptive step, NaN for Euler); datasets
+                          positions (N, 3) and far_ref (N, 3, multiple time stepping only),
+                          rewritten every step
 
 The checkpoint lets `wallsd run --resume` continue exactly where an interrupted run stopped.
 """
@@ -129,6 +131,12 @@ class H5Writer:
         c["positions"][...] = state.positions
         c.attrs["time"] = state.time
         c.attrs["step"] = state.step
+        c.attrs["dt"] = np.nan if state.dt is None else state.dt
+        if state.far_ref is not None:
+            if "far_ref" not in c:
+                c.create_dataset("far_ref", data=state.far_ref)
+            else:
+                c["far_ref"][...] = state.far_ref
         self.f.flush()
 
     def close(self) -> None:
@@ -155,6 +163,19 @@ def read_checkpoint(path):
     with _open_run_file(path) as f:
         c = f["checkpoint"]
         return np.array(c["positions"]), float(c.attrs["time"]), int(c.attrs["step"])
+
+
+def read_state(path):
+    """The integrator `State` stored in a run file's checkpoint (positions, time, step, the
+    adaptive step proposed next and the far-field reference configuration), for an exact resume."""
+    from ..integrate import State
+
+    with _open_run_file(path) as f:
+        c = f["checkpoint"]
+        dt = float(c.attrs.get("dt", np.nan))
+        far = np.array(c["far_ref"]) if "far_ref" in c else None
+        return State(np.array(c["positions"]), float(c.attrs["time"]), int(c.attrs["step"]),
+                     None if not np.isfinite(dt) else dt, far)
 
 
 def read_scene_dict(path) -> dict:

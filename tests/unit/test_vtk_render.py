@@ -1,0 +1,328 @@
+"""VTK output (wallsd.io.vtk) and offscreen rendering / plots (wallsd.render) of run files.
+
+The run files are made by tiny real simulations (Simulation + H5Writer, 2 steps): three free
+spheres in shear, and two spheres between coarse patch walls.
+"""
+
+from __future__ import annotations
+
+import shutil
+import sys
+
+import h5py
+import meshio
+import numpy as np
+import pytest
+
+from wallsd.errors import SceneError, WallsdError
+from wallsd.io import vtk as wvtk
+from wallsd.io.hdf5 import H5Writer
+from wallsd.scene import Scene
+from wallsd.simulation import Simulation
+
+FREE = {
+    "name": "free-shear",
+    "spheres": {"positions": [[0.0, 0.0, 0.0], [3.0, 0.5, 0.0], [-2.5, 2.5, 0.0]], "radii": [1.0, 1.2, 0.8]},
+    "flow": {"shear_rate": 1.0},
+    "run": {"dt": 0.1, "steps": 2},
+}
+SLIT = {
+    "name": "slit",
+    "spheres": {"positions": [[1.5, 2.2, 0.0], [4.5, 3.8, 0.0]], "radius": 1.0},
+    "walls": {"height": 6.0, "period": 6.0, "top_velocity": [1.0, 0.0, 0.0], "patch_size": 1.5,
+              "patch_growth": 1.5, "half_width": 6.0},
+    "run": {"dt": 0.1, "steps": 2},
+}
+
+
+def _simulate(d, path):
+    scene = Scene.from_dict(d)
+    sim = Simulation(scene)
+    sim.writers = [H5Writer(path, scene, sim.plan)]
+    sim.run()
+    return path
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    root = tmp_path_factory.mktemp("runs")
+    return {"free": _simulate(FREE, root / "free.h5"), "slit": _simulate(SLIT, root / "slit.h5")}
+
+
+def _h5(path):
+    with h5py.File(path, "r") as f:
+        return {k: np.array(v) for k, v in f["frames"].items()}
+
+
+def _pyvista():
+    return wvtk.import_pyvista()
+
+
+def _check_sphere_file(path, h, t, *, stresslets=True):
+    """The .vtu of frame t read back by meshio and by pyvista equals the HDF5 frame."""
+    n = h["positions"].shape[1]
+    m = meshio.read(path)
+    assert [c.type for c in m.cells] == ["vertex"] and len(m.cells[0].data) == n
+    np.testing.assert_array_equal(m.points, h["positions"][t])
+    pd = m.point_data
+    np.testing.assert_array_equal(pd["velocity"], h["velocities"][t])
+    np.testing.assert_array_equal(pd["angular_velocity"], h["angular_velocities"][t])
+    np.testing.assert_array_equal(pd["speed"], np.linalg.norm(h["velocities"][t], axis=1))
+    np.testing.assert_array_equal(pd["id"], np.arange(n))
+    if stresslets:
+        assert pd["stresslet"].shape == (n, 9)
+        np.testing.assert_array_equal(pd["stresslet"].reshape(n, 3, 3), h["stresslets"][t])
+    else:
+        assert "stresslet" not in pd
+    np.testing.assert_array_equal(m.field_data["time"], [h["time"][t]])
+    np.testing.assert_array_equal(m.field_data["step"], [h["step"][t]])
+
+    g = _pyvista().read(path)
+    assert g.n_points == n and g.n_cells == n
+    np.testing.assert_array_equal(np.asarray(g.points), h["positions"][t])
+    for name in ("velocity", "angular_velocity", "speed", "radius"):
+        np.testing.assert_array_equal(np.asarray(g.point_data[name]), pd[name])
+    if stresslets:
+        np.testing.assert_array_equal(np.asarray(g.point_data["stresslet"]), pd["stresslet"])
+    assert float(g.field_data["time"][0]) == h["time"][t]
+    return m, g
+
+
+# --------------------------------------------------------------------------------------
+# VTK files
+# --------------------------------------------------------------------------------------
+def test_vtk_free_spheres(runs, tmp_path):
+    h = _h5(runs["free"])
+    pvd = wvtk.write_vtk(runs["free"], tmp_path / "vtk")
+    assert pvd == tmp_path / "vtk" / "free.pvd" and pvd.is_file()
+    entries = wvtk.read_pvd(pvd)
+    T = len(h["time"])
+    assert T == 3
+    assert [e["time"] for e in entries] == h["time"].tolist()  # repr: exact
+    assert {e["part"] for e in entries} == {0} and all(e["file"].is_file() for e in entries)
+    radii = np.array(FREE["spheres"]["radii"])
+    for t, e in enumerate(entries):
+        m, g = _check_sphere_file(e["file"], h, t)
+        np.testing.assert_array_equal(m.point_data["radius"], radii)
+        assert "wall_forces" not in m.field_data and "cluster" not in m.point_data
+    # ParaView's reader of the collection: every time, the spheres block
+    r = _pyvista().get_reader(str(pvd))
+    assert list(r.time_values) == h["time"].tolist()
+    r.set_active_time_value(r.time_values[-1])
+    blk = r.read()[0]
+    np.testing.assert_array_equal(np.asarray(blk.points), h["positions"][-1])
+
+
+def test_vtk_walls(runs, tmp_path):
+    from wallsd.slit import walls_for_scene
+
+    h = _h5(runs["slit"])
+    pvd = wvtk.write_vtk(runs["slit"], tmp_path)
+    entries = wvtk.read_pvd(pvd)
+    T = len(h["time"])
+    assert len(entries) == 3 * T
+    for t in range(T):
+        part = {e["part"]: e for e in entries[3 * t: 3 * t + 3]}
+        assert set(part) == {0, 1, 2} and {e["time"] for e in part.values()} == {h["time"][t]}
+        assert part[1]["name"] == "wall_bottom" and part[2]["name"] == "wall_top"
+        m, g = _check_sphere_file(part[0]["file"], h, t)
+        np.testing.assert_array_equal(m.field_data["wall_velocities"], h["wall_velocities"][t].ravel())
+        np.testing.assert_array_equal(m.field_data["wall_forces"], h["wall_forces"][t].ravel())  # NaN == NaN here
+        np.testing.assert_array_equal(np.asarray(g.field_data["wall_forces"]), h["wall_forces"][t].ravel())
+    # walls written once (the velocities are set), listed at every time
+    assert len({str(e["file"]) for e in entries if e["part"] == 1}) == 1
+    sw = walls_for_scene(Scene.from_dict(SLIT).walls)
+    H = SLIT["walls"]["height"]
+    for which, (mesh, y) in enumerate(((sw.bottom, 0.0), (sw.top, H))):
+        f = entries[1 + which]["file"]
+        m = meshio.read(f)
+        np.testing.assert_array_equal(m.points, mesh.points)
+        np.testing.assert_array_equal(m.points[:, 1], y)
+        assert m.points[:, 0].min() == 0.0 and m.points[:, 0].max() == SLIT["walls"]["period"]
+        assert [c.type for c in m.cells] == [mesh.cell_type]
+        np.testing.assert_array_equal(m.cells[0].data, mesh.cells)
+        np.testing.assert_array_equal(m.cell_data["wall_velocity"][0], np.tile(h["wall_velocities"][0, which], (mesh.n_patches, 1)))
+        np.testing.assert_allclose(m.cell_data["patch_area"][0], mesh.areas)
+        np.testing.assert_array_equal(m.cell_data["wall"][0], which)
+        g = _pyvista().read(f)
+        assert g.n_cells == mesh.n_patches
+        np.testing.assert_array_equal(np.asarray(g.cell_data["wall_velocity"]), m.cell_data["wall_velocity"][0])
+    top = meshio.read(entries[2]["file"]).cell_data["wall_velocity"][0]
+    np.testing.assert_array_equal(top[0], SLIT["walls"]["top_velocity"])
+    mb = _pyvista().read(str(pvd))
+    assert mb.n_blocks == 3
+    assert mb.bounds[2] == 0.0 and mb.bounds[3] == H
+
+
+def test_vtk_walls_per_frame_when_wall_moves(runs, tmp_path):
+    """Set-force driving: the top wall's speed changes, so the walls are written every frame."""
+    p = tmp_path / "setforce.h5"
+    shutil.copy(runs["slit"], p)
+    with h5py.File(p, "a") as f:
+        wv = f["frames/wall_velocities"]
+        wv[:, 1, 0] = [0.5, 0.75, 1.0]
+    h = _h5(p)
+    entries = wvtk.read_pvd(wvtk.write_vtk(p, tmp_path / "vtk"))
+    tops = [e for e in entries if e["part"] == 2]
+    assert len({str(e["file"]) for e in tops}) == 3
+    for t, e in enumerate(tops):
+        v = meshio.read(e["file"]).cell_data["wall_velocity"][0]
+        np.testing.assert_array_equal(v, np.broadcast_to(h["wall_velocities"][t, 1], v.shape))
+        assert e["time"] == h["time"][t]
+
+
+def test_vtk_every_frames_clusters(runs, tmp_path):
+    h = _h5(runs["free"])
+    e2 = wvtk.read_pvd(wvtk.write_vtk(runs["free"], tmp_path / "a", every=2))
+    assert [e["time"] for e in e2] == h["time"][[0, 2]].tolist()
+    assert e2[1]["file"].name == "free_spheres_00002.vtu"
+    last = wvtk.read_pvd(wvtk.write_vtk(runs["free"], tmp_path / "b", frames=[-1], name="last"))
+    assert len(last) == 1 and last[0]["time"] == h["time"][-1] and last[0]["file"].name == "last_spheres_00002.vtu"
+    labels = np.array([[0, 0, 1], [0, 1, 1], [2, 2, 2]])
+    ec = wvtk.read_pvd(wvtk.write_vtk(runs["free"], tmp_path / "c", clusters=labels))
+    for t, e in enumerate(ec):
+        np.testing.assert_array_equal(meshio.read(e["file"]).point_data["cluster"], labels[t])
+    ec = wvtk.read_pvd(wvtk.write_vtk(runs["free"], tmp_path / "d", clusters=[4, 5, 6], every=2))
+    np.testing.assert_array_equal(meshio.read(ec[1]["file"]).point_data["cluster"], [4, 5, 6])
+    with pytest.raises(SceneError, match="clusters: expected shape"):
+        wvtk.write_vtk(runs["free"], tmp_path / "e", clusters=np.zeros((2, 2), int))
+    with pytest.raises(SceneError, match="out of range"):
+        wvtk.write_vtk(runs["free"], tmp_path / "e", frames=[3])
+    with pytest.raises(SceneError, match="every"):
+        wvtk.write_vtk(runs["free"], tmp_path / "e", every=0)
+
+
+def test_vtk_without_stresslets_and_bad_files(runs, tmp_path):
+    p = tmp_path / "ft.h5"
+    shutil.copy(runs["free"], p)
+    with h5py.File(p, "a") as f:
+        del f["frames/stresslets"]
+    h = _h5(p)
+    entries = wvtk.read_pvd(wvtk.write_vtk(p, tmp_path / "vtk"))
+    _check_sphere_file(entries[0]["file"], h, 0, stresslets=False)
+    with pytest.raises(SceneError, match="not found"):
+        wvtk.write_vtk(tmp_path / "missing.h5", tmp_path)
+    with h5py.File(tmp_path / "other.h5", "w") as f:
+        f["x"] = 1
+    with pytest.raises(SceneError, match="not written by `wallsd run`"):
+        wvtk.write_vtk(tmp_path / "other.h5", tmp_path)
+
+
+def test_sphere_glyphs_are_true_spheres():
+    pos = np.array([[0.0, 0.0, 0.0], [5.0, 1.0, 0.0]])
+    g = wvtk.sphere_glyphs(pos, [1.0, 2.0], point_data={"speed": np.array([0.5, 1.5])})
+    pts = np.asarray(g.points)
+    nv = g.n_points // 2
+    for i, r in enumerate((1.0, 2.0)):
+        d = np.linalg.norm(pts[i * nv:(i + 1) * nv] - pos[i], axis=1)
+        np.testing.assert_allclose(d, r, rtol=1e-6)
+    np.testing.assert_array_equal(np.unique(np.asarray(g.point_data["speed"])), [0.5, 1.5])
+    np.testing.assert_array_equal(np.asarray(g.point_data["id"])[[0, -1]], [0, 1])
+    assert g.bounds[5] == pytest.approx(2.0) and g.bounds[4] == pytest.approx(-2.0)  # the poles
+    assert 7.0 * np.cos(np.pi / 24) <= g.bounds[1] <= 7.0 + 1e-12  # the tessellated equator
+
+
+# --------------------------------------------------------------------------------------
+# rendering
+# --------------------------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def offscreen():
+    from wallsd.render import offscreen_problem
+
+    why = offscreen_problem()
+    if why is not None:
+        pytest.skip(f"offscreen rendering unavailable here: {why}")
+
+
+def _png(path):
+    from PIL import Image
+
+    return np.asarray(Image.open(path).convert("RGB")).astype(float)
+
+
+def _fraction_of_colour(img, rgb, tol=0.05):
+    """Fraction of pixels whose chromaticity (direction of the RGB vector) is that of ``rgb``
+    (shading changes the brightness, not the direction, except in highlights)."""
+    c = np.asarray(rgb, float) / np.linalg.norm(rgb)
+    n = np.linalg.norm(img, axis=-1)
+    u = img / np.maximum(n, 1e-9)[..., None]
+    return float(((np.linalg.norm(u - c, axis=-1) < tol) & (n > 20)).mean())
+
+
+def test_render_frame_png(runs, tmp_path, offscreen):
+    from wallsd.render import SPHERE_COLOR, render_frames
+
+    paths = render_frames(runs["free"], tmp_path, frames=[0], size=(320, 240), color_by="none")
+    assert paths == [tmp_path / "free_00000.png"] and paths[0].is_file()
+    img = _png(paths[0])
+    assert img.shape == (240, 320, 3)
+    assert img.var() > 0
+    assert _fraction_of_colour(img, SPHERE_COLOR) > 0.01
+    assert (img == 255).all(axis=-1).mean() > 0.3  # white background around the spheres
+
+
+def test_render_walls_speed_and_clusters(runs, tmp_path, offscreen):
+    from wallsd.render import _PALETTE, WALL_COLOR, _viridis_values, render_frames
+
+    paths = render_frames(runs["slit"], tmp_path / "s", frames=[0, -1], size=(200, 160))
+    assert [p.name for p in paths] == ["slit_00000.png", "slit_00002.png"]
+    for p in paths:
+        img = _png(p)
+        assert img.shape == (160, 200, 3) and img.var() > 0
+    # the translucent walls over a white background keep the wall colour's hue
+    assert _fraction_of_colour(img, 0.35 * np.array(WALL_COLOR) + 0.65, tol=0.02) > 0.01
+    # speed colours: one scale from 0 to the fastest sphere of the frames drawn
+    h = _h5(runs["free"])
+    speed = np.linalg.norm(h["velocities"][-1], axis=1)
+    (png,) = render_frames(runs["free"], tmp_path / "v", frames=-1, size=(200, 160), arrows=False)
+    lut = _viridis_values()[:, :3].astype(float)
+    for k in (0, 1):  # the two slower spheres
+        want = lut[int(round(255 * speed[k] / speed.max()))]
+        assert _fraction_of_colour(_png(png), want, tol=0.05) > 0.01, k
+    paths = render_frames(runs["free"], tmp_path / "c", frames=-1, size=(200, 160), color_by="cluster",
+                          clusters=[2, 2, 2], arrows=False)
+    assert _fraction_of_colour(_png(paths[0]), _PALETTE[2]) > 0.01
+    with pytest.raises(SceneError, match="color_by"):
+        render_frames(runs["free"], tmp_path, color_by="bogus")
+    with pytest.raises(SceneError, match="needs clusters"):
+        render_frames(runs["free"], tmp_path, color_by="cluster")
+    with pytest.raises(SceneError, match="size"):
+        render_frames(runs["free"], tmp_path, size=(0, 10))
+
+
+def test_cli_functions(runs, tmp_path, offscreen):
+    from wallsd.render import main_render, main_vtk
+
+    assert main_vtk([str(runs["free"]), "--out", str(tmp_path / "v"), "--frames", "0:3:2", "-q"]) == 0
+    assert [e["time"] for e in wvtk.read_pvd(tmp_path / "v" / "free.pvd")] == _h5(runs["free"])["time"][[0, 2]].tolist()
+    assert main_render([str(runs["free"]), "-o", str(tmp_path / "r"), "--frames", "-1", "--size", "120x90",
+                        "--color-by", "none", "--no-arrows", "-q"]) == 0
+    assert _png(tmp_path / "r" / "free_00002.png").shape == (90, 120, 3)
+    assert main_render([str(runs["free"]), "-o", str(tmp_path / "r"), "--size", "12x", "-q"]) == 2
+
+
+# --------------------------------------------------------------------------------------
+# matplotlib helpers
+# --------------------------------------------------------------------------------------
+def test_plot_helpers(tmp_path):
+    pytest.importorskip("matplotlib")
+    from wallsd.render import plot_profile, plot_trace
+
+    t = np.linspace(0, 1, 11)
+    p = plot_trace(t, np.column_stack([t, t**2]), tmp_path / "trace.png", labels=["a", "b"], ylabel="x")
+    img = _png(p)
+    assert img.var() > 0
+    y = np.linspace(0.5, 5.5, 6)
+    p = plot_profile(y, y / 6, tmp_path / "profile.png", height=6.0, reference=lambda q: q / 6)
+    assert _png(p).var() > 0
+    with pytest.raises(SceneError, match="expected shape"):
+        plot_trace(t, t[:-1], tmp_path / "bad.png")
+
+
+def test_plot_without_matplotlib(tmp_path, monkeypatch):
+    from wallsd.render import plot_trace
+
+    monkeypatch.setitem(sys.modules, "matplotlib", None)
+    monkeypatch.setitem(sys.modules, "matplotlib.figure", None)
+    with pytest.raises(WallsdError, match=r"pip install wallsd\[plot\]"):
+        plot_trace([0, 1], [0, 1], tmp_path / "x.png")

@@ -1,0 +1,522 @@
+#!/usr/bin/env python
+"""Generate ``wallsd/data/sphere_wall_resistance.npz`` (exact sphere-plane resistance scalars).
+
+Usage::
+
+    .venv/bin/python tools/sphere_wall/generate.py            # table + all checks (~2 min, 2 cores)
+    .venv/bin/python tools/sphere_wall/generate.py --check    # checks only, no file written
+    .venv/bin/python tools/sphere_wall/generate.py --quick    # skip the slow multiple-precision
+                                                              # near-contact cross-check
+
+What it does (details, sources and measured errors in README.md beside this file):
+
+1. evaluates the exact bipolar solutions (Brenner 1961, Jeffery 1915, O'Neill 1964, Dean &
+   O'Neill 1963 / GCB 1967 I, fixed sphere in shear fs 4.8 / GCB 1967 II) at the Chebyshev
+   nodes of NPANEL panels in u = ln(eps), eps in [1e-6, 1e3]: float64 (``bipolar.py``,
+   cancellation-free forms) for eps < EPS_MP, mpmath with the formulas as printed
+   (``bipolar_mp.py``) for eps >= EPS_MP;
+2. converts them to the seven KK-normalized functions XA YA YB XC YC YG YH (sign convention
+   of J&O: on the fluid; d from the sphere to the wall; see the README for the mapping);
+3. stores per panel the Chebyshev coefficients of the smooth remainders
+   ``g = f - a/eps - b ln(1/eps)`` (eps <= 1) or ``g = (f - f_inf) (1+eps)^p`` (eps >= 1);
+4. fits the near-contact expansion ``f = a/eps + b L + c0 + c1 eps L + ...`` (L = ln(1/eps));
+5. runs every check listed in the README and writes the measured numbers into the
+   provenance string of the npz.
+"""
+from __future__ import annotations
+
+import argparse
+import datetime
+import math
+import os
+import sys
+import time
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+sys.path.insert(0, HERE)
+sys.path.insert(0, ROOT)
+
+import bipolar as bf  # noqa: E402
+import bipolar_mp as bm  # noqa: E402
+from far_field import swan_brady_scalars  # noqa: E402
+
+# --------------------------------------------------------------------------------------
+# settings
+# --------------------------------------------------------------------------------------
+EPS_RANGE = (1e-6, 1e3)
+EPS_MP = 0.5             # mpmath (formulas as printed) for eps >= EPS_MP, float64 below
+DPS = 40                 # mpmath digits
+N_NEAR = 7               # panels in u on [ln 1e-6, 0] (remainder after the singular terms)
+N_FAR = 4                # panels in u on [0, ln 1e3] (scaled far-field form)
+DEG = 16                 # Chebyshev degree per panel (Lobatto nodes)
+FORMAT_VERSION = 1
+
+EXACT = ("XA", "YA", "YB", "XC", "YC", "YG", "YH")
+#: near contact f ~ a/eps + b ln(1/eps) + ...: (a, b) (fs 4.3, 4.4, 4.7, 5.1)
+SING = {"XA": (1.0, 0.2), "YA": (0.0, 8 / 15), "YB": (0.0, -0.2), "XC": (0.0, 0.0),
+        "YC": (0.0, 0.4), "YG": (0.0, 0.7), "YH": (0.0, -0.1)}
+#: far field f ~ f_inf + O((a/h)^p): (f_inf, p)
+FAR = {"XA": (1.0, 1), "YA": (1.0, 1), "YB": (0.0, 4), "XC": (1.0, 3), "YC": (1.0, 3),
+       "YG": (0.0, 2), "YH": (0.0, 3)}
+ZETA3 = 1.2020569031595942854
+
+
+def log(msg: str) -> None:
+    print(msg, flush=True)
+
+
+def eps_of(alpha: float) -> float:
+    """cosh(alpha) - 1 = 2 sinh^2(alpha/2)."""
+    return 2.0 * math.sinh(0.5 * alpha) ** 2
+
+
+def alpha_of(eps: float) -> float:
+    """arccosh(1 + eps) without the rounding of 1 + eps: 2 asinh(sqrt(eps/2))."""
+    return 2.0 * math.asinh(math.sqrt(0.5 * eps))
+
+
+# --------------------------------------------------------------------------------------
+# exact functions
+# --------------------------------------------------------------------------------------
+def kk_from_gcb(g: dict, h) -> dict:
+    """KK functions (on the fluid, d from the sphere to the wall) from the GCB functions
+    (on the sphere, paper coordinates).  Derivation in the README (section 'Conventions')."""
+    return {
+        "XA": g["lamB"],
+        "YA": -g["Ft"],
+        "YB": -2 * g["Tt"],
+        "XC": g["XCpl"],
+        "YC": -g["Tr"],
+        "YG": -1.5 * h * (g["Ft"] + g["Fs"]) - g["Tt"],
+        "YH": 0.5 * (g["Ts"] + g["Tr"]) + 0.75 * h * g["Fr"],
+        # diagnostics
+        "YB_rot": -1.5 * g["Fr"],
+    }
+
+
+def exact_f64(eps: float, factor: float = 30.0) -> dict:
+    al = alpha_of(eps)
+    N = bf.n_terms(al, factor)
+    g = {"lamB": bf.brenner_lambda(al, N), "XCpl": bf.jeffery_xc(al)}
+    for kind in "trs":
+        g.update(bf.oneill_family(al, kind, N))
+    out = kk_from_gcb(g, 1.0 + eps)
+    out.update(g)
+    return out
+
+
+def exact_mp(eps: float, factor: float = 30.0, dps: int = DPS) -> dict:
+    import mpmath as mp
+    al = alpha_of(eps)
+    N = bm.n_terms(al, factor)
+    with mp.workdps(dps):
+        a = mp.mpf(al)
+        g = {"lamB": bm.brenner_lambda(a, N, dps), "XCpl": bm.jeffery_xc(a, None, dps)}
+        for kind in "trs":
+            g.update(bm.oneill_family(a, kind, N, dps))
+        out = kk_from_gcb(g, 1 + mp.mpf(eps))
+        out.update(g)
+        return {k: float(v) for k, v in out.items()}
+
+
+def exact(eps: float) -> dict:
+    return exact_mp(eps) if eps >= EPS_MP else exact_f64(eps)
+
+
+def exact_vec(eps: float) -> np.ndarray:
+    d = exact(eps)
+    return np.array([d[k] for k in EXACT])
+
+
+# --------------------------------------------------------------------------------------
+# table
+# --------------------------------------------------------------------------------------
+def breakpoints() -> np.ndarray:
+    u0, u1 = math.log(EPS_RANGE[0]), math.log(EPS_RANGE[1])
+    return np.concatenate((np.linspace(u0, 0.0, N_NEAR + 1), np.linspace(0.0, u1, N_FAR + 1)[1:]))
+
+
+def to_remainder(eps: float, f: np.ndarray, near: bool) -> np.ndarray:
+    out = np.empty(len(EXACT))
+    for i, n in enumerate(EXACT):
+        if near:
+            a, b = SING[n]
+            out[i] = f[i] - a / eps - b * math.log(1.0 / eps)
+        else:
+            finf, p = FAR[n]
+            out[i] = (f[i] - finf) * (1.0 + eps) ** p
+    return out
+
+
+def from_remainder(eps: float, g: np.ndarray, near: bool) -> np.ndarray:
+    out = np.empty(len(EXACT))
+    for i, n in enumerate(EXACT):
+        if near:
+            a, b = SING[n]
+            out[i] = g[i] + a / eps + b * math.log(1.0 / eps)
+        else:
+            finf, p = FAR[n]
+            out[i] = finf + g[i] / (1.0 + eps) ** p
+    return out
+
+
+def lobatto(deg: int) -> np.ndarray:
+    """Chebyshev points of the second kind on [-1, 1], ascending."""
+    return -np.cos(np.pi * np.arange(deg + 1) / deg)
+
+
+def cheb_coefficients(values: np.ndarray) -> np.ndarray:
+    """Chebyshev coefficients (deg+1, m) of the interpolant through values (deg+1, m) at the
+    ascending Lobatto points (discrete cosine transform written out)."""
+    deg = values.shape[0] - 1
+    v = values[::-1]                      # descending t = cos(pi j/deg)
+    j = np.arange(deg + 1)
+    w = np.ones(deg + 1)
+    w[0] = w[-1] = 0.5
+    Tm = np.cos(np.pi * np.outer(j, j) / deg)      # T_k(t_j)
+    c = (2.0 / deg) * Tm.T @ (w[:, None] * v)
+    c[0] *= 0.5
+    c[-1] *= 0.5
+    return c
+
+
+def cheb_eval(c: np.ndarray, t: float) -> np.ndarray:
+    b1 = np.zeros(c.shape[1])
+    b2 = np.zeros(c.shape[1])
+    for k in range(c.shape[0] - 1, 0, -1):
+        b1, b2 = 2.0 * t * b1 - b2 + c[k], b1
+    return t * b1 - b2 + c[0]
+
+
+def build_table():
+    br = breakpoints()
+    t = lobatto(DEG)
+    coefs = np.zeros((len(br) - 1, DEG + 1, len(EXACT)))
+    near = np.zeros(len(br) - 1, dtype=bool)
+    node_cache = {}
+    for p, (lo, hi) in enumerate(zip(br[:-1], br[1:])):
+        near[p] = hi <= 0.0
+        G = np.empty((DEG + 1, len(EXACT)))
+        for j, tj in enumerate(t):
+            u = lo + 0.5 * (hi - lo) * (tj + 1.0)
+            if j == 0:
+                u = lo
+            if j == DEG:
+                u = hi
+            eps = math.exp(u)
+            if u not in node_cache:
+                node_cache[u] = exact(eps)
+            d = node_cache[u]
+            G[j] = to_remainder(eps, np.array([d[k] for k in EXACT]), near[p])
+        coefs[p] = cheb_coefficients(G)
+    return br, coefs, near, node_cache
+
+
+def table_eval(br, coefs, near, eps: float) -> np.ndarray:
+    u = math.log(eps)
+    p = int(np.clip(np.searchsorted(br, u, side="right") - 1, 0, len(br) - 2))
+    lo, hi = br[p], br[p + 1]
+    tt = (2.0 * u - lo - hi) / (hi - lo)
+    return from_remainder(eps, cheb_eval(coefs[p], tt), near[p])
+
+
+# --------------------------------------------------------------------------------------
+# near-contact expansion
+# --------------------------------------------------------------------------------------
+def near_basis(eps: np.ndarray, nterms: int) -> np.ndarray:
+    """1, eps L, eps, eps^2 L, eps^2, ... (L = ln(1/eps))."""
+    L = np.log(1.0 / eps)
+    cols = [np.ones_like(eps)]
+    k = 1
+    while len(cols) < nterms:
+        cols.append(eps**k * L)
+        if len(cols) < nterms:
+            cols.append(eps**k)
+        k += 1
+    return np.array(cols).T
+
+
+def fit_near(window=(1e-6, 1e-2), nterms=9, npts=80):
+    eps = np.geomspace(*window, npts)
+    F = np.array([exact_vec(e) for e in eps])
+    A = near_basis(eps, nterms)
+    sc = np.abs(A).max(axis=0)
+    out = np.zeros((len(EXACT), nterms))
+    res = np.zeros(len(EXACT))
+    for i, n in enumerate(EXACT):
+        a, b = SING[n]
+        y = F[:, i] - a / eps - b * np.log(1.0 / eps)
+        co, *_ = np.linalg.lstsq(A / sc, y, rcond=None)
+        out[i] = co / sc
+        res[i] = np.abs(A @ out[i] - y).max()
+    return out, res
+
+
+# --------------------------------------------------------------------------------------
+# published / formula-sheet reference numbers (fs = /work/shared/design/formulas.md)
+# --------------------------------------------------------------------------------------
+#: GCB 1967 I Tables 1 and 2 (fs 4.7): alpha, F*_t, T*_t, F*_r, T*_r as printed
+GCB1 = [
+    (3.0, "-1.0591", "8.7744e-6", "1.1699e-5", "-1.0003"),
+    (2.0, "-1.1738", "4.2160e-4", "5.6214e-4", "-1.0059"),
+    (1.5, "-1.3079", "2.6423e-3", "3.5231e-3", "-1.0250"),
+    (1.0, "-1.5675", "1.4649e-2", "1.9532e-2", "-1.0998"),
+    (0.5, "-2.1515", "7.3718e-2", "9.8291e-2", "-1.3877"),
+    (0.3, "-2.6475", "1.4552e-1", "1.9403e-1", "-1.6996"),
+    (0.1, "-3.7863", "3.4187e-1", "4.5582e-1", "-2.5056"),
+    (0.08, "-4.0223", "3.8494e-1", "5.1326e-1", "-2.6793"),
+]
+#: Brenner 1961 Table 1 (fs 4.2): alpha, lambda (his alpha = 2 entry is off by 1.1e-5)
+BRENNER = [(0.5, "9.2517663"), (1.0, "3.0360641"), (1.5, "1.8374749"), (2.0, "1.4128629"),
+           (2.5, "1.2219882"), (3.0, "1.1252465")]
+#: fs 4.8 derived GCB II table: alpha, F*_s, T*_s
+GCB2 = [(3.0, "1.058738", "0.999826"), (2.0, "1.167112", "0.997100"), (1.5, "1.277957", "0.990123"),
+        (1.0, "1.439149", "0.974226"), (0.5, "1.615913", "0.953726"), (0.3, "1.668104", "0.947688"),
+        (0.1, "1.696882", "0.944409"), (0.01, "1.700581", "0.943991")]
+#: fs 5.1 table: alpha, Shat_t, Shat_r (printed with h/a = cosh(alpha) rounded: 10.0677, 3.7622,
+#: 1.5431, 1.1276, 1.005004, 1.00125; the values belong to the exact alpha)
+SHAT = [(3.0, "0.004864", "0.000152"), (2.0, "0.037382", "0.002826"),
+        (1.0, "0.282341", "0.040184"), (0.5, "0.832169", "0.133839"),
+        (0.1, "2.80793", "0.437028"), (0.05, "3.76100", "0.575064")]
+
+
+def half_ulp(v: str) -> float:
+    mant = v.lower().split("e")[0]
+    dec = len(mant.split(".")[1]) if "." in mant else 0
+    ex = int(v.lower().split("e")[1]) if "e" in v.lower() else 0
+    return 0.5 * 10.0 ** (ex - dec)
+
+
+# --------------------------------------------------------------------------------------
+# checks
+# --------------------------------------------------------------------------------------
+def check_f64_vs_mp(quick: bool) -> tuple[float, float]:
+    """float64 (rewritten) vs mpmath (as printed) for the GCB functions and the KK functions."""
+    keys = ("lamB", "XCpl", "Ft", "Tt", "Fr", "Tr", "Fs", "Ts") + EXACT
+    worst = 0.0
+    eps_list = list(np.geomspace(1e-3, 2.0, 10))
+    if not quick:
+        eps_list += [1e-5, 1e-4]
+    for e in eps_list:
+        a, b = exact_f64(e), exact_mp(e)
+        worst = max(worst, max(abs(a[k] - b[k]) / abs(b[k]) for k in keys))
+    # near contact float64 vs float64 with more terms
+    conv = 0.0
+    for e in (1e-6, 1e-4, 1e-2, 0.3):
+        a, b = exact_f64(e), exact_f64(e, factor=45.0)
+        conv = max(conv, max(abs(a[k] - b[k]) / abs(b[k]) for k in keys))
+    for e in (0.5, 10.0, 1000.0):
+        a, b = exact_mp(e), exact_mp(e, factor=45.0)
+        conv = max(conv, max(abs(a[k] - b[k]) / abs(b[k]) for k in keys))
+    return worst, conv
+
+
+def check_published(report: list) -> dict:
+    out = {}
+    # GCB I tables, to half a unit in the last printed digit
+    w = 0.0
+    for al, *vals in GCB1:
+        eps = eps_of(al)
+        d = exact(eps)
+        for key, v in zip(("Ft", "Tt", "Fr", "Tr"), vals):
+            dev = abs(d[key] - float(v)) / half_ulp(v)
+            if dev > 1.0:
+                report.append(f"GCB I alpha={al} {key}: ours {d[key]:.6g} vs printed {v}")
+            w = max(w, dev)
+    out["gcb1_halfulp"] = w
+    w = 0.0
+    for al, v in BRENNER:
+        eps = eps_of(al)
+        dev = abs(exact(eps)["lamB"] - float(v)) / float(v)
+        w = max(w, dev) if al != 2.0 else w
+        if al == 2.0:
+            out["brenner_alpha2"] = exact(eps)["lamB"] - float(v)
+    out["brenner_rel"] = w
+    w = 0.0
+    for al, fs, ts in GCB2:
+        eps = eps_of(al)
+        d = exact(eps)
+        w = max(w, abs(d["Fs"] - float(fs)) / half_ulp(fs), abs(d["Ts"] - float(ts)) / half_ulp(ts))
+    out["gcb2_halfulp"] = w
+    w = 0.0
+    for al, st, sr in SHAT:
+        d = exact(eps_of(al))
+        w = max(w, abs(d["YG"] - float(st)) / half_ulp(st), abs(-d["YH"] - float(sr)) / half_ulp(sr))
+    out["shat_halfulp"] = w
+    return out
+
+
+def two_sphere_comparison() -> list:
+    """Sign/normalization check against wallsd.twosphere at lambda = 10 (rows for the README)."""
+    from wallsd.twosphere import FUNCTION_NAMES, resistance_scalars
+    idx = {n: k for k, n in enumerate(FUNCTION_NAMES)}
+    lam = 10.0
+    rows = []
+    r = 1.01
+    for eps in (1e-4, 1e-2):
+        xi = 2 * eps / (1 + lam)
+        f2, f2b = resistance_scalars(2 + xi, lam), resistance_scalars(2 + xi * r, lam)
+        fw, fwb = exact(eps), exact(eps * r)
+        for n in EXACT:
+            s2 = -(f2b[idx[n + "11"]] - f2[idx[n + "11"]]) / math.log(r)
+            sw = -(fwb[n] - fw[n]) / math.log(r)
+            rows.append((eps, n, fw[n], f2[idx[n + "11"]], sw, s2))
+        for n in ("XG", "XM", "YM", "ZM"):
+            s2 = -(f2b[idx[n + "11"]] - f2[idx[n + "11"]]) / math.log(r)
+            rows.append((eps, n, approx_sing(n, eps), f2[idx[n + "11"]], approx_slope(n, eps), s2))
+    return rows
+
+
+def approx_sing(name: str, eps: float) -> float:
+    L = math.log(1.0 / eps)
+    return {"XG": 1.5 / eps - 1.2 * L, "XM": 0.6 / eps - 1.08 * L, "YM": 0.96 * L, "ZM": 0.0}[name]
+
+
+def approx_slope(name: str, eps: float) -> float:
+    """-d f/d ln(eps) of the approximate singular forms."""
+    return {"XG": 1.5 / eps + 1.2, "XM": 0.6 / eps + 1.08, "YM": 0.96, "ZM": 0.0}[name]
+
+
+def check_far_field() -> dict:
+    """Exact functions vs the inverse of the one-wall FTS mobility (Swan & Brady 2007 App. B with
+    the sign corrections of fs 6.2): max relative difference per function at h/a = 10, 100."""
+    out = {}
+    for h in (10.0, 100.0):
+        d = exact(h - 1.0)
+        sb = swan_brady_scalars(h)
+        out[h] = {n: abs(sb[n] - d[n]) / abs(d[n]) for n in EXACT}
+    return out
+
+
+def check_free_sphere() -> list:
+    """fs 4.9: force- and torque-free sphere in shear, U/(gamma h) and a Omega/gamma (paper)."""
+    rows = []
+    for al in (3.0, 1.0):           # h/a = 10.0677, 1.5431
+        h = 1.0 + eps_of(al)
+        d = exact(eps_of(al))
+        # 6 (U Ft + Om Fr) + 6 h Fs = 0 ; 8 (U Tt + Om Tr) + 4 Ts = 0   (gamma = a = 1)
+        M = np.array([[d["Ft"], d["Fr"]], [2 * d["Tt"], 2 * d["Tr"]]])
+        U, Om = np.linalg.solve(M, [-h * d["Fs"], -d["Ts"]])
+        rows.append((h, U / h, Om))
+    return rows
+
+
+# --------------------------------------------------------------------------------------
+# main
+# --------------------------------------------------------------------------------------
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--check", action="store_true", help="checks only, do not write the table")
+    ap.add_argument("--quick", action="store_true", help="skip the slow mpmath near-contact cross-check")
+    ap.add_argument("--out", default=os.path.join(ROOT, "wallsd", "data", "sphere_wall_resistance.npz"))
+    args = ap.parse_args(argv)
+    t_start = time.time()
+    notes = []
+    report = []
+
+    log("float64 (cancellation-free) vs mpmath (as printed), and truncation ...")
+    w, conv = check_f64_vs_mp(args.quick)
+    log(f"  max rel difference {w:.1e}; 30/alpha vs 45/alpha terms: {conv:.1e}")
+    notes.append(f"float64 vs mpmath-as-printed (eps 1e-5..2): max rel {w:.1e}")
+    notes.append(f"truncation 40+30/alpha vs 40+45/alpha terms: max rel {conv:.1e}")
+    if w > 1e-11 or conv > 1e-12:
+        raise SystemExit("exact solutions not converged / float64 forms disagree")
+
+    log("published tables ...")
+    pub = check_published(report)
+    for line in report:
+        log("  NOTE " + line)
+    log(f"  GCB I Tables 1-2: max |ours - printed| = {pub['gcb1_halfulp']:.2f} half-units of the last digit")
+    log(f"  Brenner Table 1 (alpha != 2): max rel {pub['brenner_rel']:.1e}; alpha = 2: ours - printed = "
+        f"{pub['brenner_alpha2']:.2e}")
+    log(f"  fs 4.8 GCB II table: {pub['gcb2_halfulp']:.2f} half-units; fs 5.1 Shat table: "
+        f"{pub['shat_halfulp']:.2f} half-units")
+    notes.append(f"GCB I Tables 1-2 reproduced to {pub['gcb1_halfulp']:.2f} half-units of the last printed "
+                 f"digit (alpha=0.5 F*_t -2.15148 prints as -2.1514/-2.1515)")
+    notes.append(f"Brenner Table 1 max rel {pub['brenner_rel']:.1e} (alpha=2 entry off by "
+                 f"{pub['brenner_alpha2']:.1e})")
+    notes.append(f"fs 4.8 / 5.1 tables: {max(pub['gcb2_halfulp'], pub['shat_halfulp']):.2f} half-units")
+
+    log("reciprocity F*_r / T*_t = 4/3, far field (Swan & Brady inverse), free sphere ...")
+    rec = 0.0
+    for e in np.geomspace(1e-6, 1e3, 40):
+        d = exact(float(e))
+        rec = max(rec, abs(d["YB_rot"] / d["YB"] - 1.0))
+    log(f"  reciprocity: max |YB(rotation)/YB(translation) - 1| = {rec:.1e}")
+    notes.append(f"reciprocity F*_r/T*_t=4/3: max rel {rec:.1e}")
+    ff = check_far_field()
+    for h, dd in ff.items():
+        log(f"  h/a = {h:g}: " + " ".join(f"{k} {v:.1e}" for k, v in dd.items()))
+    notes.append("exact vs inverse of Swan-Brady one-wall FTS mobility, max rel: h=10 "
+                 f"{max(ff[10.0].values()):.1e}, h=100 {max(ff[100.0].values()):.1e}")
+    for h, uh, om in check_free_sphere():
+        log(f"  free sphere h/a={h:.6g}: U/(gamma h) = {uh:.6f}, a Omega/gamma = {om:.6f}")
+
+    log("two-sphere lambda = 10 comparison (value, -df/dln eps) ...")
+    for row in two_sphere_comparison():
+        log("  eps={:g} {:3s} wall {: .5g} two-sphere {: .5g}  slope wall {: .4f} two-sphere {: .4f}".format(*row))
+
+    log("near-contact expansion fit ...")
+    near_c, near_res = fit_near()
+    alt, _ = fit_near(window=(1e-6, 3e-3), nterms=7)
+    dc0 = np.abs(near_c[:, 0] - alt[:, 0])
+    for i, n in enumerate(EXACT):
+        log(f"  {n}: c0 = {near_c[i, 0]: .7f} (+-{dc0[i]:.0e}), c1 (eps L) = {near_c[i, 1]: .5f}, "
+            f"fit residual {near_res[i]:.1e}")
+    notes.append("near-contact constants c0 (XA YA YB XC YC YG YH): "
+                 + " ".join(f"{c:.7f}" for c in near_c[:, 0])
+                 + f" (window change {dc0.max():.0e})")
+
+    log("table ...")
+    br, coefs, near, nodes = build_table()
+    log(f"  {len(br) - 1} panels, degree {DEG}, {len(nodes)} exact evaluations")
+    rng = np.random.default_rng(7)
+    interp = np.zeros(len(EXACT))
+    for p in range(len(br) - 1):
+        for tt in np.concatenate((rng.uniform(-1, 1, 6), [-0.999, 0.999])):
+            u = br[p] + 0.5 * (br[p + 1] - br[p]) * (tt + 1)
+            e = math.exp(u)
+            f = exact_vec(e)
+            interp = np.maximum(interp, np.abs(table_eval(br, coefs, near, e) - f) / np.abs(f))
+    log("  interpolation, max rel error at random points: " + " ".join(
+        f"{n} {v:.1e}" for n, v in zip(EXACT, interp)))
+    notes.append("interpolation max rel error (XA YA YB XC YC YG YH): "
+                 + " ".join(f"{v:.1e}" for v in interp))
+    if interp.max() > 1e-9:
+        raise SystemExit("interpolation error too large")
+    if args.check:
+        return 0
+
+    elapsed = time.time() - t_start
+    prov = (f"wallsd sphere-plane resistance table; generator tools/sphere_wall/generate.py; date "
+            f"{datetime.date.today().isoformat()}; exact bipolar solutions: Brenner 1961 (XA), Jeffery 1915 "
+            f"(XC), O'Neill 1964 (YA, YB), Dean & O'Neill 1963 as corrected by GCB 1967 I (YC, YB check), "
+            f"fixed sphere in shear fs 4.8 / GCB 1967 II + reciprocal theorem fs 5.1 (YG, YH); float64 "
+            f"cancellation-free forms for eps < {EPS_MP}, mpmath {DPS} digits (formulas as printed) above; "
+            f"truncation 40+30/alpha; KK normalization, on-fluid sign, d from sphere to wall; "
+            f"{len(br) - 1} Chebyshev panels (degree {DEG}) in u = ln(eps) on {EPS_RANGE}; "
+            f"generator wall time {elapsed:.0f} s. Checks: " + "; ".join(notes))
+    os.makedirs(os.path.dirname(args.out), exist_ok=True)
+    np.savez_compressed(
+        args.out,
+        format_version=np.int64(FORMAT_VERSION),
+        function_names=np.array(EXACT),
+        breaks=br,
+        coefs=coefs,
+        near=near,
+        sing=np.array([SING[n] for n in EXACT]),
+        far=np.array([FAR[n] for n in EXACT], dtype=float),
+        near_expansion=near_c,
+        gap_range=np.array(EPS_RANGE),
+        provenance=np.array(prov),
+    )
+    log(f"wrote {args.out} ({os.path.getsize(args.out) / 1e3:.1f} kB) in {elapsed:.0f} s")
+    log(prov)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,405 @@
+"""Random non-overlapping start configurations for the Couette cell.
+
+A monolayer of spheres (all centres at z = 0) between the walls y = 0 and y = H, periodic in x
+with period L. The area fraction of the monolayer is
+
+    phi_area = sum_i pi a_i^2 / (L H)    [1],
+
+the fraction of the plane z = 0 inside the cell covered by the sphere cross-sections.
+
+Method (`random_monolayer`)
+---------------------------
+Random sequential addition jams near phi_area ~ 0.55, so the spheres are packed by
+*soft-disk relaxation* instead (the jamming protocol of O'Hern et al. 2003, run below jamming):
+
+1. centres uniformly at random in the strips a_i + wall_gap <= y_i <= H - a_i - wall_gap;
+2. minimise the overlap energy E = (1/2) sum_{i<j} max(0, d_ij - r_ij)^2, with the contact
+   distance d_ij = a_i + a_j + min_gap + margin and r_ij the minimum-image distance, by
+   L-BFGS-B with the wall strips as exact bounds on y. Below the jamming fraction of the
+   confined disks (~0.8) the minimum is E = 0: a configuration with every gap >= min_gap;
+3. L-BFGS-B can stop on a saddle (e.g. a row of spheres on a wall one sphere too long for the
+   period: zero y-gradient by symmetry), so the spheres still overlapping are kicked by up to
+   0.2 a_min and the energy relaxed again (up to 5 times, while each kick halves the energy or
+   the overlaps involve at most max(4, n/8) spheres);
+4. if that still ends jammed (E > 0), retry from a fresh random start with a compression
+   schedule: start dilute in a longer cell, relax, shrink x affinely towards the target L in
+   steps of at most 0.05 in phi_area, relaxing (and kicking) after each step; a step that jams
+   ends the attempt (3 such retries, then SceneError);
+5. hard-disk Monte Carlo sweeps (random displacements, accepted when no gap falls below
+   min_gap and no wall gap below wall_gap) remove the excess of pairs at exactly the contact
+   distance that the relaxation leaves, so the start is closer to an equilibrium hard-disk
+   configuration.
+
+Everything is drawn from ``numpy.random.default_rng(seed)``: the result is a deterministic
+function of the arguments.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .errors import SceneError
+from .forces import near_pairs
+from .geometry import SlitCell
+
+#: Densest packing of equal disks in the plane, pi / (2 sqrt 3) = 0.9069 [1].
+HEX_PACKING = math.pi / (2.0 * math.sqrt(3.0))
+
+_MARGIN = 1e-3  # extra pair gap [length, in units of the smallest radius] aimed for by the relaxation
+_WALL_MARGIN = 1e-9  # extra wall gap [length] in the relaxation bounds (round-off safety)
+_ATTEMPTS = 4  # relaxation attempts (1 direct quench + compressions) before giving up
+_PHI_STEP = 0.05  # largest increase of phi_area per compression step [1]
+_SHAKES = 5  # kick-and-relax cycles after a relaxation that ended with overlaps
+_KICK = 0.2  # kick amplitude [length, in units of the smallest radius]
+_MAXITER = 5000  # L-BFGS-B iterations per relaxation
+
+
+def random_monolayer(n, phi_area, height, period=None, *, radius=1.0, polydisperse=None,
+                     min_gap=1e-2, wall_gap=1e-2, mc_sweeps=50, seed=0):
+    """Random non-overlapping monolayer of ``n`` spheres in an x-periodic slit.
+
+    Parameters
+    ----------
+    n : int
+        Number of spheres.
+    phi_area : float or None [1]
+        Area fraction ``sum(pi a_i^2) / (L H)``. With ``period=None`` the period follows from it,
+        ``L = sum(pi a_i^2) / (phi_area H)``, so the fraction is reached to round-off. With a
+        ``period`` it may be None (it then follows from n, radii, H, L) or must agree with that
+        value to 1e-9 (relative).
+    height : float [length]
+        Wall separation H (walls at y = 0 and y = H).
+    period : float or None [length]
+        Period L in x; None: computed from ``phi_area``.
+    radius : float or (n,) array_like [length]
+        Sphere radius (default 1, the unit of length), or the radii of all n spheres.
+    polydisperse : (ratio, fraction) or None
+        Two species: a number fraction ``fraction`` of the spheres (``round(fraction n)``, the last
+        ones in the returned arrays) has radius ``ratio * radius``. Only with a scalar ``radius``.
+    min_gap : float [length]
+        Smallest allowed surface gap between two spheres, ``r_ij - a_i - a_j >= min_gap``, with
+        minimum-image distances in x. The returned gaps are also strictly positive.
+    wall_gap : float [length]
+        Smallest allowed sphere-wall gap: ``y_i - a_i >= wall_gap`` and ``H - y_i - a_i >= wall_gap``.
+    mc_sweeps : int
+        Hard-disk Monte Carlo sweeps (n trial moves each) after the relaxation; 0 skips them.
+    seed : int
+        Seed of ``numpy.random.default_rng``.
+
+    Returns
+    -------
+    positions : (n, 3) float [length]
+        Centres; x in [0, L), a_i + wall_gap <= y <= H - a_i - wall_gap, z = 0.
+    radii : (n,) float [length]
+    period : float [length]
+        L.
+
+    Raises
+    ------
+    SceneError
+        Bad arguments; a fraction above close packing; a cell too narrow for the spheres or too
+        short in x for minimum-image pairs (L < 2 (2 a_max + min_gap)); or a fraction the
+        relaxation could not reach (jammed: lower phi_area or min_gap, or widen the cell).
+
+    Examples
+    --------
+    >>> pos, radii, L = random_monolayer(49, 0.7, 19.6, seed=1)   # a/H = 0.051, dense
+    """
+    n = _count(n)
+    cell_h = _positive(height, "height")
+    SlitCell(cell_h)  # the shared validation of H
+    min_gap = _nonneg(min_gap, "min_gap")
+    wall_gap = _nonneg(wall_gap, "wall_gap")
+    if isinstance(mc_sweeps, bool) or not isinstance(mc_sweeps, (int, np.integer)) or mc_sweeps < 0:
+        raise SceneError(f"random_monolayer: mc_sweeps: expected an integer >= 0, got {mc_sweeps!r}")
+    radii = _radii(n, radius, polydisperse)
+    area = math.pi * float(np.sum(radii**2))
+    L = _period(n, phi_area, period, area, cell_h)
+    phi = area / (L * cell_h)
+    amax, amin = float(radii.max()), float(radii.min())
+
+    if cell_h <= 2.0 * (amax + wall_gap):
+        raise SceneError(
+            f"random_monolayer: height {cell_h:g} leaves no room for a sphere of radius {amax:g} with "
+            f"wall gap {wall_gap:g} (need H > 2 (a + wall_gap) = {2 * (amax + wall_gap):g}); widen the cell"
+        )
+    if L < 2.0 * (2.0 * amax + min_gap):
+        raise SceneError(
+            f"random_monolayer: period L = {L:.6g} is shorter than 2 (2 a_max + min_gap) = "
+            f"{2 * (2 * amax + min_gap):.6g}, so a sphere could meet two images of another; use more "
+            f"spheres, a lower phi_area or a smaller height"
+        )
+    phi_eff = math.pi * float(np.sum((radii + 0.5 * min_gap) ** 2)) / (L * cell_h)
+    if phi_eff >= HEX_PACKING:
+        raise SceneError(
+            f"random_monolayer: phi_area = {phi:.6g} (with min_gap {min_gap:g}: {phi_eff:.6g}) is not "
+            f"below the close packing of disks {HEX_PACKING:.4f}; request a lower phi_area or min_gap"
+        )
+
+    rng = np.random.default_rng(seed)
+    target = min_gap + _MARGIN * amin
+    lo = radii + wall_gap + _WALL_MARGIN
+    hi = cell_h - radii - wall_gap - _WALL_MARGIN
+    worst = -np.inf
+    xy = None
+    for attempt in range(_ATTEMPTS):
+        if attempt == 0:
+            xy, ok = _quench(rng, radii, L, lo, hi, target)
+        else:
+            xy, ok = _compress(rng, radii, L, lo, hi, target, phi)
+        gap = _min_pair_gap(xy, radii, L, min_gap + target)
+        if ok and gap >= min_gap and gap > 0.0:
+            break
+        worst = max(worst, gap)
+    else:
+        raise SceneError(
+            f"random_monolayer: could not reach phi_area = {phi:.6g} with n = {n}, H = {cell_h:g}, "
+            f"L = {L:.6g}, min_gap = {min_gap:g}, wall_gap = {wall_gap:g}: the relaxation jammed "
+            f"({_ATTEMPTS} attempts, best smallest gap {worst:.3g}, expected >= {min_gap:g}); lower "
+            f"phi_area or min_gap, or use a wider cell"
+        )
+
+    if mc_sweeps:
+        xy = _hard_disk_mc(rng, xy, radii, L, cell_h, min_gap, wall_gap, mc_sweeps)
+
+    positions = np.zeros((n, 3))
+    positions[:, :2] = xy
+    positions = SlitCell(cell_h, L).wrap(positions)
+    _verify(positions, radii, L, cell_h, min_gap, wall_gap)
+    return positions, radii, L
+
+
+# ----------------------------------------------------------------------------- arguments
+
+
+def _count(n) -> int:
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
+        raise SceneError(f"random_monolayer: n: expected an integer >= 1 (number of spheres), got {n!r}")
+    return int(n)
+
+
+def _positive(v, name) -> float:
+    try:
+        f = float(v)
+    except (TypeError, ValueError):
+        f = float("nan")
+    if not (math.isfinite(f) and f > 0):
+        raise SceneError(f"random_monolayer: {name}: expected a positive number, got {v!r}")
+    return f
+
+
+def _nonneg(v, name) -> float:
+    try:
+        f = float(v)
+    except (TypeError, ValueError):
+        f = float("nan")
+    if not (math.isfinite(f) and f >= 0):
+        raise SceneError(f"random_monolayer: {name}: expected a number >= 0 [length], got {v!r}")
+    return f
+
+
+def _radii(n, radius, polydisperse) -> np.ndarray:
+    r = np.asarray(radius, dtype=float)
+    if r.ndim == 0:
+        radii = np.full(n, float(r))
+        if polydisperse is not None:
+            try:
+                ratio, fraction = (float(v) for v in polydisperse)
+            except (TypeError, ValueError):
+                raise SceneError(
+                    f"random_monolayer: polydisperse: expected (ratio, number fraction), got {polydisperse!r}"
+                ) from None
+            if not (math.isfinite(ratio) and ratio > 0 and 0.0 <= fraction <= 1.0):
+                raise SceneError(
+                    f"random_monolayer: polydisperse: expected ratio > 0 and 0 <= fraction <= 1, got "
+                    f"ratio {ratio!r}, fraction {fraction!r}"
+                )
+            n2 = int(round(fraction * n))
+            if n2:
+                radii[n - n2:] = ratio * float(r)
+    else:
+        if polydisperse is not None:
+            raise SceneError(
+                "random_monolayer: polydisperse given together with an array of radii; give one of them"
+            )
+        if r.shape != (n,):
+            raise SceneError(
+                f"random_monolayer: radius: expected a number or an array of shape ({n},), got shape {r.shape}"
+            )
+        radii = r.copy()
+    if not (np.all(np.isfinite(radii)) and np.all(radii > 0)):
+        raise SceneError(f"random_monolayer: radii must be positive and finite, got min {np.min(radii)!r}")
+    return radii
+
+
+def _period(n, phi_area, period, area, height) -> float:
+    if period is None:
+        if phi_area is None:
+            raise SceneError("random_monolayer: give phi_area or period (got neither)")
+        phi = _positive(phi_area, "phi_area")
+        if phi >= HEX_PACKING:
+            raise SceneError(
+                f"random_monolayer: phi_area = {phi:g} is not below the close packing of disks "
+                f"{HEX_PACKING:.4f}; request a lower phi_area"
+            )
+        return area / (phi * height)
+    L = _positive(period, "period")
+    if phi_area is not None:
+        phi = _positive(phi_area, "phi_area")
+        got = area / (L * height)
+        if abs(got - phi) > 1e-9 * phi:
+            raise SceneError(
+                f"random_monolayer: phi_area = {phi:.9g} disagrees with n = {n}, the radii, H = {height:g} "
+                f"and L = {L:g}, which give {got:.9g}; pass period=None (L follows) or phi_area=None"
+            )
+    return L
+
+
+# ----------------------------------------------------------------------------- packing
+
+
+def _pairs(xy, radii, L, gap):
+    """Minimum-image pairs with surface gap < ``gap`` [length]: i, j, d = x_j - x_i (2D), r, gap."""
+    pos = np.zeros((len(radii), 3))
+    pos[:, :2] = xy
+    amin = float(radii.min())
+    i, j, rvec, r, _ = near_pairs(pos, radii, gap / amin, L)
+    g = r - radii[i] - radii[j]
+    keep = g < gap
+    return i[keep], j[keep], rvec[keep, :2], r[keep], g[keep]
+
+
+def _min_pair_gap(xy, radii, L, search) -> float:
+    """Smallest pair gap [length] (inf when no pair is closer than ``search``)."""
+    *_, g = _pairs(xy, radii, L, search)
+    return float(g.min()) if len(g) else math.inf
+
+
+def _relax(xy, radii, L, lo, hi, target):
+    """Minimise the soft overlap energy with contact gap ``target`` by L-BFGS-B (y bounded).
+
+    Returns the relaxed (n, 2) centres and the remaining energy [length^2]."""
+    from scipy.optimize import minimize
+
+    n = len(radii)
+
+    def energy(v):
+        i, j, d, r, g = _pairs(v.reshape(2, n).T, radii, L, target)
+        grad = np.zeros((2, n))
+        if len(i) == 0:
+            return 0.0, grad.ravel()
+        h = target - g  # overlap of the contact distance, > 0
+        f = (h / np.maximum(r, 1e-12))[:, None] * d  # -dE/dx_j
+        np.add.at(grad.T, i, f)
+        np.add.at(grad.T, j, -f)
+        return 0.5 * float(h @ h), grad.ravel()
+
+    bounds = [(None, None)] * n + list(zip(lo, hi))
+    v0 = np.concatenate([xy[:, 0], np.clip(xy[:, 1], lo, hi)])
+    res = minimize(energy, v0, jac=True, method="L-BFGS-B", bounds=bounds,
+                   options={"maxiter": _MAXITER, "maxfun": 2 * _MAXITER, "ftol": 1e-16, "gtol": 1e-12})
+    v = res.x.reshape(2, n).T.copy()
+    v[:, 1] = np.clip(v[:, 1], lo, hi)
+    return v, float(res.fun)
+
+
+def _overlapping(xy, radii, L, target):
+    """Spheres in a pair closer than ``target - margin/2`` (the relaxation has not finished)."""
+    i, j, *_ = _pairs(xy, radii, L, target - 0.5 * _MARGIN * float(radii.min()))
+    return np.unique(np.concatenate([i, j]))
+
+
+def _relax_and_shake(xy, rng, radii, L, lo, hi, target):
+    """`_relax`, then (up to _SHAKES times) kick the spheres still overlapping and relax again.
+
+    The kicks free the saddle points where L-BFGS-B stops, e.g. a row of spheres on a wall that
+    is one sphere too long for the period (zero y-gradient by symmetry). Kicking stops when a
+    kick neither halves the energy nor leaves only a few spheres overlapping (a jammed packing). Returns the centres and whether they are
+    free of overlaps."""
+    xy, e = _relax(xy, radii, L, lo, hi, target)
+    for _ in range(_SHAKES):
+        idx = _overlapping(xy, radii, L, target)
+        if len(idx) == 0:
+            return xy, True
+        kicked = xy.copy()
+        kicked[idx] += rng.uniform(-1.0, 1.0, (len(idx), 2)) * (_KICK * float(radii.min()))
+        kicked, e_new = _relax(kicked, radii, L, lo, hi, target)
+        progress = e_new < 0.5 * e or len(idx) <= max(4, len(radii) // 8)
+        if e_new <= e:
+            xy, e = kicked, e_new
+        if not progress:
+            break
+    return xy, len(_overlapping(xy, radii, L, target)) == 0
+
+
+def _start(rng, radii, L, lo, hi):
+    n = len(radii)
+    return np.column_stack([rng.uniform(0.0, L, n), rng.uniform(lo, hi)])
+
+
+def _quench(rng, radii, L, lo, hi, target):
+    return _relax_and_shake(_start(rng, radii, L, lo, hi), rng, radii, L, lo, hi, target)
+
+
+def _compress(rng, radii, L, lo, hi, target, phi):
+    """Relax dilute, then shrink x in steps of at most _PHI_STEP in phi, relaxing after each;
+    gives up (returns the jammed packing) as soon as an intermediate step jams."""
+    phi0 = min(0.5 * phi, 0.3)
+    steps = max(1, math.ceil((phi - phi0) / _PHI_STEP))
+    phis = np.linspace(phi0, phi, steps + 1)
+    lengths = L * phi / phis
+    lengths[-1] = L
+    xy, ok = _relax_and_shake(_start(rng, radii, lengths[0], lo, hi), rng, radii, lengths[0], lo, hi, target)
+    for k in range(1, len(lengths)):
+        if not ok:
+            break
+        xy[:, 0] *= lengths[k] / lengths[k - 1]
+        xy, ok = _relax_and_shake(xy, rng, radii, lengths[k], lo, hi, target)
+    return xy, ok
+
+
+def _hard_disk_mc(rng, xy, radii, L, H, min_gap, wall_gap, sweeps):
+    """Hard-disk Metropolis sweeps keeping every gap > min_gap (>= when positive) and the wall gaps."""
+    n = len(radii)
+    x = xy[:, 0].copy()
+    y = xy[:, 1].copy()
+    step = 0.1 * float(radii.min())
+    step_max = 0.25 * min(L, H)
+    for _ in range(sweeps):
+        accepted = 0
+        order = rng.permutation(n)
+        moves = rng.uniform(-1.0, 1.0, (n, 2)) * step
+        for k in range(n):
+            i = order[k]
+            xn = x[i] + moves[k, 0]
+            yn = y[i] + moves[k, 1]
+            a = radii[i]
+            if yn - a < wall_gap or H - yn - a < wall_gap:
+                continue
+            dx = x - xn
+            dx -= L * np.round(dx / L)
+            gaps = np.hypot(dx, y - yn) - radii - a
+            gaps[i] = np.inf
+            if gaps.min() > min_gap:
+                x[i] = xn
+                y[i] = yn
+                accepted += 1
+        rate = accepted / n
+        if rate > 0.5:
+            step = min(step * 1.2, step_max)
+        elif rate < 0.3:
+            step /= 1.2
+    return np.column_stack([x, y])
+
+
+def _verify(positions, radii, L, H, min_gap, wall_gap):
+    """Final guarantee (an internal error if it ever fails)."""
+    g = SlitCell(H, L).wall_gaps(positions, radii)
+    gap = _min_pair_gap(positions[:, :2], radii, L, min_gap + 1.0)
+    if not (g.min() >= wall_gap and gap >= min_gap and gap > 0):
+        raise SceneError(
+            f"random_monolayer: internal error: smallest pair gap {gap:.3g} (expected >= {min_gap:g}), "
+            f"smallest wall gap {g.min():.3g} (expected >= {wall_gap:g}); please report with the arguments"
+        )

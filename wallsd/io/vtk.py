@@ -1,0 +1,411 @@
+"""VTK output of run files for ParaView: sphere frames, the wall patch meshes and a .pvd index.
+
+`write_vtk` turns an HDF5 run file (layout in `wallsd.io.hdf5`) into::
+
+    OUT/NAME.pvd                      collection: every frame's files with its time
+    OUT/NAME_spheres_00000.vtu        per written frame: the spheres as points (vertex cells)
+    OUT/NAME_wall_bottom.vtu          the wall patch meshes at y = 0 and y = H, written once
+    OUT/NAME_wall_top.vtu             (or once per frame, NAME_wall_top_00000.vtu, when the
+                                      wall velocities change during the run: set-force driving)
+
+Sphere files (written with pyvista), point data per sphere:
+
+* ``radius`` (N,) [length]
+* ``velocity`` (N, 3) [velocity], ``angular_velocity`` (N, 3) [1/time]
+* ``speed`` (N,) = |velocity| [velocity]
+* ``stresslet`` (N, 9) [force length], the 3 x 3 stresslet row-major (xx, xy, xz, yx, ...),
+  only when the run file has stresslets (FTS level)
+* ``cluster`` (N,) int, only when ``clusters`` is given
+* ``id`` (N,) int, the sphere index
+
+and field data (one value per frame, every array 1-component): ``time`` (1,), ``step`` (1,) and,
+between walls, ``wall_velocities`` (6,) and ``wall_forces`` (6,) = bottom (x, y, z) then top
+(x, y, z) (flattened because VTK's readers cannot parse the range metadata its writers put on
+multi-component arrays containing NaN, and the wall-normal force is NaN until it is computed).
+
+Wall files (written with meshio, the meshes of `wallsd.slit.walls_for_scene`) carry cell data
+``wall_velocity`` (P, 3) [velocity] (uniform over a wall), ``patch_area`` (P,) [length^2] and
+``wall`` (P,) int (0 bottom, 1 top).
+
+`sphere_glyphs` builds the true-size sphere surfaces (a pyvista PolyData) that `wallsd.render`
+draws.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import sys
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass
+from pathlib import Path
+
+import h5py
+import numpy as np
+
+from ..errors import MeshError, SceneError, WallsdError
+
+__all__ = ["RunFrames", "read_run", "scene_of_run", "run_walls", "write_vtk", "write_pvd", "read_pvd",
+           "sphere_glyphs", "import_pyvista"]
+
+
+# --------------------------------------------------------------------------------------
+# reading run files
+# --------------------------------------------------------------------------------------
+@dataclass(frozen=True, eq=False)
+class RunFrames:
+    """The frames of a run file, loaded into memory.
+
+    Attributes
+    ----------
+    path : Path
+    scene_dict : dict, the scene stored in the file (root attribute ``scene``)
+    radii : (N,) [length]
+    time : (T,) [time]; step : (T,) int
+    positions, velocities, angular_velocities : (T, N, 3)
+    stresslets : (T, N, 3, 3) or None
+    wall_forces, wall_velocities : (T, 2, 3) or None (bottom, top)
+    """
+
+    path: Path
+    scene_dict: dict
+    radii: np.ndarray
+    time: np.ndarray
+    step: np.ndarray
+    positions: np.ndarray
+    velocities: np.ndarray
+    angular_velocities: np.ndarray
+    stresslets: np.ndarray | None
+    wall_forces: np.ndarray | None
+    wall_velocities: np.ndarray | None
+
+    @property
+    def n_frames(self) -> int:
+        return len(self.time)
+
+    @property
+    def n_spheres(self) -> int:
+        return self.positions.shape[1]
+
+    @property
+    def height(self) -> float | None:
+        w = self.scene_dict.get("walls")
+        return None if w is None else float(w["height"])
+
+    @property
+    def period(self) -> float | None:
+        w = self.scene_dict.get("walls")
+        return None if w is None else float(w["period"])
+
+
+def _radii_from_dict(d: dict, n: int) -> np.ndarray:
+    sph = d.get("spheres", {})
+    if "radii" in sph:
+        r = np.asarray(sph["radii"], float)
+    elif "radius" in sph:
+        r = np.full(n, float(sph["radius"]))
+    else:
+        r = np.ones(n)
+    if r.shape != (n,):
+        raise SceneError(f"run file: the stored scene has {r.shape[0]} radii but the frames have {n} spheres")
+    return r
+
+
+def read_run(run_path) -> RunFrames:
+    """Load every frame of an HDF5 run file written by `wallsd.io.hdf5.H5Writer`.
+
+    Raises SceneError when the file is missing, unreadable or not a wallsd run file, or has no
+    frames yet."""
+    p = Path(run_path)
+    if not p.is_file():
+        raise SceneError(f"run file {str(p)!r} not found; write one with `wallsd run`")
+    try:
+        f = h5py.File(p, "r")
+    except OSError as exc:
+        raise SceneError(f"{str(p)!r} is not a readable HDF5 run file ({exc})") from None
+    with f:
+        if "scene" not in f.attrs or "frames" not in f:
+            raise SceneError(f"{str(p)!r} has no scene attribute or /frames group; it was not written by `wallsd run`")
+        g = f["frames"]
+        missing = [k for k in ("time", "positions", "velocities", "angular_velocities") if k not in g]
+        if missing:
+            raise SceneError(f"{str(p)!r}: /frames lacks {', '.join(missing)}")
+        t = np.array(g["time"], float)
+        if len(t) == 0:
+            raise SceneError(f"{str(p)!r} has no frames yet (the run stopped before its first solve)")
+        d = json.loads(f.attrs["scene"])
+        pos = np.array(g["positions"], float)
+
+        def opt(name):
+            return np.array(g[name], float) if name in g else None
+
+        return RunFrames(
+            path=p,
+            scene_dict=d,
+            radii=_radii_from_dict(d, pos.shape[1]),
+            time=t,
+            step=np.array(g["step"], np.int64) if "step" in g else np.arange(len(t), dtype=np.int64),
+            positions=pos,
+            velocities=np.array(g["velocities"], float),
+            angular_velocities=np.array(g["angular_velocities"], float),
+            stresslets=opt("stresslets"),
+            wall_forces=opt("wall_forces"),
+            wall_velocities=opt("wall_velocities"),
+        )
+
+
+def scene_of_run(run: RunFrames):
+    """The `wallsd.scene.Scene` stored in a run file. Relative wall mesh paths that do not
+    resolve from the working directory are tried against the run file's folder."""
+    from ..scene import Scene
+
+    d = run.scene_dict
+    try:
+        return Scene.from_dict(d)
+    except (SceneError, MeshError) as first:
+        w = d.get("walls", {})
+        if not w.get("bottom_mesh"):
+            raise
+        d2 = json.loads(json.dumps(d))
+        base = run.path.resolve().parent
+        for k in ("bottom_mesh", "top_mesh"):
+            if not os.path.isabs(w[k]):
+                d2["walls"][k] = str(base / w[k])
+        try:
+            return Scene.from_dict(d2)
+        except (SceneError, MeshError):
+            raise first from None
+
+
+def run_walls(run: RunFrames):
+    """(bottom, top) `wallsd.walls.PatchMesh` of the run's scene, or None without walls."""
+    if run.scene_dict.get("walls") is None:
+        return None
+    from ..slit import walls_for_scene
+
+    sw = walls_for_scene(scene_of_run(run).walls)  # cheap: the patch system is built lazily
+    return sw.bottom, sw.top
+
+
+def _frame_indices(n: int, every: int = 1, frames=None) -> list[int]:
+    if isinstance(every, bool) or not isinstance(every, (int, np.integer)) or every < 1:
+        raise SceneError(f"every: expected a positive integer, got {every!r}")
+    if frames is None:
+        return list(range(0, n, int(every)))
+    if isinstance(frames, (int, np.integer)):
+        frames = [frames]
+    out = []
+    for i in frames:
+        if isinstance(i, bool) or not isinstance(i, (int, np.integer)):
+            raise SceneError(f"frames: expected integer frame indices, got {i!r}")
+        j = int(i) + n if i < 0 else int(i)
+        if not 0 <= j < n:
+            raise SceneError(f"frames: index {int(i)} is out of range for a run with {n} frames "
+                             f"(valid: 0..{n - 1} or -{n}..-1)")
+        out.append(j)
+    if not out:
+        raise SceneError("frames: the selection is empty; give at least one frame index")
+    return out[::every]
+
+
+def _clusters_for(clusters, run: RunFrames, idx: list[int]):
+    """Map ``clusters`` ((T, N) for every frame of the file, (len(idx), N) for the frames written,
+    or (N,) for all) to a function frame index -> (N,) int array."""
+    if clusters is None:
+        return None
+    c = np.asarray(clusters)
+    n, T = run.n_spheres, run.n_frames
+    if c.dtype.kind not in "iub":
+        if c.dtype.kind == "f" and np.all(np.isfinite(c)) and np.all(c == np.round(c)):
+            c = c.astype(np.int64)
+        else:
+            raise SceneError(f"clusters: expected integer cluster labels, got dtype {c.dtype}")
+    c = c.astype(np.int64)
+    if c.shape == (n,):
+        return lambda t: c
+    if c.ndim == 2 and c.shape == (T, n):
+        return lambda t: c[t]
+    if c.ndim == 2 and c.shape == (len(idx), n):
+        pos = {t: k for k, t in enumerate(idx)}
+        return lambda t: c[pos[t]]
+    raise SceneError(f"clusters: expected shape ({n},), ({T}, {n}) (every frame of the run) or "
+                     f"({len(idx)}, {n}) (the frames written), got {c.shape}")
+
+
+# --------------------------------------------------------------------------------------
+# pyvista
+# --------------------------------------------------------------------------------------
+def _headless_default() -> None:
+    """Pick VTK's EGL render window on Linux without a display (no X server to talk to)."""
+    if sys.platform.startswith("linux") and not os.environ.get("DISPLAY") and not os.environ.get("WAYLAND_DISPLAY"):
+        os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
+
+
+def import_pyvista():
+    """Import pyvista, choosing VTK's offscreen EGL render window when there is no display (VTK
+    reads the variable each time it makes a render window, so this works after an earlier import
+    of pyvista too; an explicit VTK_DEFAULT_OPENGL_WINDOW is kept)."""
+    _headless_default()
+    import pyvista
+
+    return pyvista
+
+
+def sphere_glyphs(positions, radii, *, point_data: dict | None = None, theta_resolution: int = 24,
+                  phi_resolution: int = 16):
+    """True-size spheres as one pyvista PolyData: a sphere surface of radius ``radii[i]`` around
+    ``positions[i]`` for every sphere; each entry of ``point_data`` ((N,) or (N, k) arrays) is
+    copied onto the vertices of its sphere (so it can colour them), plus ``id`` (N,).
+
+    Parameters
+    ----------
+    positions : (N, 3) [length]
+    radii : (N,) or scalar [length]
+    """
+    pv = import_pyvista()
+    pos = np.asarray(positions, float).reshape(-1, 3)
+    n = len(pos)
+    r = np.broadcast_to(np.asarray(radii, float), (n,))
+    base = pv.Sphere(radius=1.0, theta_resolution=theta_resolution, phi_resolution=phi_resolution)
+    bp = np.asarray(base.points)
+    faces = np.asarray(base.faces).reshape(-1, 4)[:, 1:]
+    nv = len(bp)
+    pts = (pos[:, None, :] + r[:, None, None] * bp[None]).reshape(-1, 3)
+    fc = (faces[None] + nv * np.arange(n)[:, None, None]).reshape(-1, 3)
+    cells = np.column_stack([np.full(len(fc), 3), fc]).ravel()
+    mesh = pv.PolyData(pts, cells)
+    normals = np.tile(bp / np.linalg.norm(bp, axis=1)[:, None], (n, 1))
+    mesh.point_data["Normals"] = normals
+    mesh.point_data.active_normals_name = "Normals"
+    data = {"id": np.arange(n)}
+    data.update(point_data or {})
+    for k, v in data.items():
+        v = np.asarray(v)
+        if v.shape[0] != n:
+            raise SceneError(f"sphere_glyphs: point data {k!r} has {v.shape[0]} entries for {n} spheres")
+        mesh.point_data[k] = np.repeat(v, nv, axis=0)
+    return mesh
+
+
+# --------------------------------------------------------------------------------------
+# writing
+# --------------------------------------------------------------------------------------
+def _sphere_grid(run: RunFrames, t: int, cluster):
+    pv = import_pyvista()
+    n = run.n_spheres
+    grid = pv.UnstructuredGrid({pv.CellType.VERTEX: np.arange(n, dtype=np.int64)[:, None]},
+                               np.ascontiguousarray(run.positions[t]))
+    pd = grid.point_data
+    pd["radius"] = run.radii
+    pd["velocity"] = run.velocities[t]
+    pd["angular_velocity"] = run.angular_velocities[t]
+    pd["speed"] = np.linalg.norm(run.velocities[t], axis=1)
+    if run.stresslets is not None:
+        pd["stresslet"] = run.stresslets[t].reshape(n, 9)
+    if cluster is not None:
+        pd["cluster"] = cluster(t)
+    pd["id"] = np.arange(n, dtype=np.int64)
+    fd = grid.field_data
+    fd["time"] = np.array([run.time[t]])
+    fd["step"] = np.array([run.step[t]], dtype=np.int64)
+    if run.wall_velocities is not None:
+        fd["wall_velocities"] = run.wall_velocities[t].ravel()
+    if run.wall_forces is not None:
+        fd["wall_forces"] = run.wall_forces[t].ravel()
+    return grid
+
+
+def _wall_mesh(mesh, which: int, velocity):
+    import meshio
+
+    p = mesh.n_patches
+    v = np.zeros(3) if velocity is None else np.asarray(velocity, float)
+    return meshio.Mesh(
+        np.asarray(mesh.points, float),
+        [(mesh.cell_type, np.asarray(mesh.cells, np.int64))],
+        cell_data={
+            "wall_velocity": [np.tile(v, (p, 1))],
+            "patch_area": [np.asarray(mesh.areas, float)],
+            "wall": [np.full(p, which, dtype=np.int64)],
+        },
+    )
+
+
+def write_pvd(path, entries) -> Path:
+    """Write a ParaView collection file. ``entries``: iterable of (time, part, file, name);
+    ``file`` relative to the .pvd's folder."""
+    root = ET.Element("VTKFile", type="Collection", version="0.1", byte_order="LittleEndian")
+    col = ET.SubElement(root, "Collection")
+    for time, part, file, name in entries:
+        ET.SubElement(col, "DataSet", timestep=repr(float(time)), group="", part=str(int(part)),
+                      file=str(file), name=str(name))
+    ET.indent(root)
+    path = Path(path)
+    ET.ElementTree(root).write(path, encoding="utf-8", xml_declaration=True)
+    return path
+
+
+def read_pvd(path) -> list[dict]:
+    """The DataSet entries of a .pvd file: dicts with ``time`` (float), ``part`` (int), ``file``
+    (Path, resolved against the .pvd's folder) and ``name``."""
+    path = Path(path)
+    root = ET.parse(path).getroot()
+    if root.tag != "VTKFile" or root.get("type") != "Collection":
+        raise WallsdError(f"{str(path)!r} is not a VTK collection (.pvd) file")
+    out = []
+    for ds in root.iter("DataSet"):
+        out.append({"time": float(ds.get("timestep", "0")), "part": int(ds.get("part", "0")),
+                    "file": path.parent / ds.get("file"), "name": ds.get("name", "")})
+    return out
+
+
+def write_vtk(run_path, out_dir, *, every: int = 1, frames=None, clusters=None, name: str | None = None) -> Path:
+    """Write a run file's frames as VTK files for ParaView; returns the path of the .pvd.
+
+    Parameters
+    ----------
+    run_path : HDF5 run file written by ``wallsd run``
+    out_dir : folder for the files (created if missing; existing files of the same name are
+        replaced)
+    every : int, write every ``every``-th frame (of ``frames`` when given)
+    frames : None (all) or frame indices of the run file (negative from the end)
+    clusters : optional integer labels per sphere: (N,), (T, N) for every frame of the run file
+        or (len(frames written), N); written as point data ``cluster``
+    name : stem of the file names (default: the run file's stem)
+
+    The files and their arrays are listed in this module's docstring. Parts in the .pvd: 0
+    spheres, 1 bottom wall, 2 top wall; the static wall files are listed at every time step.
+    """
+    run = read_run(run_path)
+    idx = _frame_indices(run.n_frames, every, frames)
+    cluster = _clusters_for(clusters, run, idx)
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    stem = name or Path(run_path).stem
+    walls = run_walls(run)
+    entries = []
+    static_walls = None
+    per_frame_walls = False
+    if walls is not None:
+        wv = run.wall_velocities
+        per_frame_walls = wv is not None and len(idx) > 1 and not np.array_equal(wv[idx], np.broadcast_to(wv[idx[0]], wv[idx].shape))
+        if not per_frame_walls:
+            static_walls = []
+            for which, (mesh, label) in enumerate(zip(walls, ("bottom", "top"))):
+                fname = f"{stem}_wall_{label}.vtu"
+                v = None if wv is None else wv[idx[0], which]
+                _wall_mesh(mesh, which, v).write(str(out / fname))
+                static_walls.append((1 + which, fname, f"wall_{label}"))
+    for t in idx:
+        fname = f"{stem}_spheres_{t:05d}.vtu"
+        _sphere_grid(run, t, cluster).save(str(out / fname))
+        time = run.time[t]
+        entries.append((time, 0, fname, "spheres"))
+        if static_walls is not None:
+            entries.extend((time, part, f, nm) for part, f, nm in static_walls)
+        elif per_frame_walls:
+            for which, (mesh, label) in enumerate(zip(walls, ("bottom", "top"))):
+                wname = f"{stem}_wall_{label}_{t:05d}.vtu"
+                _wall_mesh(mesh, which, run.wall_velocities[t, which]).write(str(out / wname))
+                entries.append((time, 1 + which, wname, f"wall_{label}"))
+    return write_pvd(out / f"{stem}.pvd", entries)

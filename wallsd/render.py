@@ -1,0 +1,515 @@
+"""Pictures of runs: offscreen pyvista frames of the spheres between the walls, and matplotlib
+line plots (traces in time, profiles across the gap).
+
+Rendering needs no display: on Linux without ``DISPLAY`` VTK's EGL render window is chosen
+(``VTK_DEFAULT_OPENGL_WINDOW=vtkEGLRenderWindow``, set before pyvista is imported unless the
+variable is already set); any other offscreen VTK build (OSMesa) works through the same variable.
+`offscreen_problem` tells, in a subprocess that cannot crash the caller, whether it works.
+
+The plot helpers import matplotlib lazily; it is the optional extra ``wallsd[plot]``.
+
+Command-line entry points (wired into ``wallsd`` by `wallsd.cli`): `add_render_arguments` +
+`cli_render`, `add_vtk_arguments` + `cli_vtk`, and the standalone `main_render` / `main_vtk`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from .errors import SceneError, WallsdError
+from .io.vtk import _clusters_for, _frame_indices, import_pyvista, read_run, sphere_glyphs
+
+__all__ = ["render_frames", "offscreen_problem", "plot_trace", "plot_profile", "add_render_arguments",
+           "cli_render", "main_render", "add_vtk_arguments", "cli_vtk", "main_vtk", "COLOR_BY"]
+
+COLOR_BY = ("speed", "cluster", "none")
+
+#: viridis sampled at 9 equidistant points (linearly interpolated to the lookup table)
+_VIRIDIS = np.array([
+    [0.2670, 0.0049, 0.3294], [0.2788, 0.1755, 0.4834], [0.2297, 0.3224, 0.5457],
+    [0.1727, 0.4488, 0.5579], [0.1276, 0.5669, 0.5506], [0.1579, 0.6838, 0.5017],
+    [0.3692, 0.7889, 0.3829], [0.6785, 0.8637, 0.1895], [0.9932, 0.9062, 0.1439],
+])
+#: categorical palette (tab10) for cluster labels, label % 10
+_PALETTE = np.array([
+    [0.1216, 0.4667, 0.7059], [1.0000, 0.4980, 0.0549], [0.1725, 0.6275, 0.1725],
+    [0.8392, 0.1529, 0.1569], [0.5804, 0.4039, 0.7412], [0.5490, 0.3373, 0.2941],
+    [0.8902, 0.4667, 0.7608], [0.4980, 0.4980, 0.4980], [0.7373, 0.7412, 0.1333],
+    [0.0902, 0.7451, 0.8118],
+])
+#: sphere colour for ``color_by="none"``
+SPHERE_COLOR = (0.85, 0.33, 0.10)
+WALL_COLOR = (0.55, 0.60, 0.70)
+ARROW_COLOR = (0.05, 0.05, 0.05)
+
+
+def _viridis_values(n: int = 256) -> np.ndarray:
+    s = np.linspace(0.0, 1.0, n)
+    xp = np.linspace(0.0, 1.0, len(_VIRIDIS))
+    rgb = np.column_stack([np.interp(s, xp, _VIRIDIS[:, k]) for k in range(3)])
+    return np.column_stack([np.round(255 * rgb), np.full(n, 255)]).astype(np.uint8)
+
+
+def cluster_colors(labels) -> np.ndarray:
+    """(N, 3) uint8 colours of integer cluster labels (a 10-colour palette, label modulo 10;
+    negative labels, e.g. "no cluster", are grey)."""
+    lab = np.asarray(labels, np.int64)
+    rgb = _PALETTE[np.mod(lab, len(_PALETTE))].copy()
+    rgb[lab < 0] = (0.75, 0.75, 0.75)
+    return np.round(255 * rgb).astype(np.uint8)
+
+
+# --------------------------------------------------------------------------------------
+# offscreen check
+# --------------------------------------------------------------------------------------
+_PROBE = r"""
+import os, sys
+if sys.platform.startswith("linux") and not os.environ.get("DISPLAY") and not os.environ.get("WAYLAND_DISPLAY"):
+    os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
+import numpy as np
+import pyvista as pv
+pv.OFF_SCREEN = True
+p = pv.Plotter(off_screen=True, window_size=(64, 48))
+p.set_background("white")
+p.add_mesh(pv.Sphere(), color="red")
+img = p.screenshot(return_img=True)
+kind = type(p.render_window).__name__
+p.close()
+print("WALLSD_PROBE", kind, img.shape[1], img.shape[0], float(img.std()))
+"""
+
+_probe_result: dict = {}
+
+
+def offscreen_problem(timeout: float = 120.0) -> str | None:
+    """None when pyvista can render offscreen here, else a sentence saying what fails.
+
+    The probe renders a tiny sphere in a subprocess (a broken OpenGL stack can abort the whole
+    process), once per interpreter."""
+    if "result" in _probe_result:
+        return _probe_result["result"]
+    try:
+        out = subprocess.run([sys.executable, "-c", _PROBE], capture_output=True, text=True, timeout=timeout,
+                             env=dict(os.environ))
+    except subprocess.TimeoutExpired:
+        res = f"the offscreen rendering probe did not finish in {timeout:g} s"
+    else:
+        line = [ln for ln in out.stdout.splitlines() if ln.startswith("WALLSD_PROBE")]
+        if out.returncode != 0 or not line:
+            tail = (out.stderr or out.stdout).strip().splitlines()[-3:]
+            res = (f"offscreen rendering with pyvista failed (exit code {out.returncode}): "
+                   + " | ".join(tail) + "; VTK needs an EGL or OSMesa capable build and its libraries "
+                   "(libEGL / libOSMesa), see VTK_DEFAULT_OPENGL_WINDOW")
+        else:
+            _, kind, w, h, std = line[0].split()
+            if (int(w), int(h)) != (64, 48) or float(std) == 0.0:
+                res = f"offscreen rendering with {kind} produced a blank or wrongly sized image ({w} x {h})"
+            else:
+                res = None
+    _probe_result["result"] = res
+    return res
+
+
+# --------------------------------------------------------------------------------------
+# frames
+# --------------------------------------------------------------------------------------
+def _check_size(size) -> tuple[int, int]:
+    try:
+        w, h = (int(v) for v in size)
+        ok = w > 0 and h > 0 and all(float(v) == int(v) for v in size)
+    except (TypeError, ValueError):
+        ok = False
+    if not ok:
+        raise SceneError(f"size: expected (width, height) in pixels, two positive integers, got {size!r}")
+    return w, h
+
+
+def _view_box(run, idx, arrow_scale: float = 0.0):
+    """(x0, x1, y0, y1) of what the camera must show: the cell between walls, else the spheres
+    and the tips of their arrows."""
+    H, L = run.height, run.period
+    r = run.radii
+    if H is not None:
+        x0, x1, y0, y1 = 0.0, L, 0.0, H
+        p = run.positions[idx]
+        x0 = min(x0, float((p[..., 0] - r).min()))
+        x1 = max(x1, float((p[..., 0] + r).max()))
+        pad = 0.06 * max(L, H)
+        return x0 - pad, x1 + pad, y0 - pad, y1 + pad
+    p = run.positions[idx]
+    tips = p + arrow_scale * run.velocities[idx]
+    x0 = min(float((p[..., 0] - r).min()), float(tips[..., 0].min()))
+    x1 = max(float((p[..., 0] + r).max()), float(tips[..., 0].max()))
+    y0 = min(float((p[..., 1] - r).min()), float(tips[..., 1].min()))
+    y1 = max(float((p[..., 1] + r).max()), float(tips[..., 1].max()))
+    pad = 0.08 * max(x1 - x0, y1 - y0, 2 * float(r.max()))
+    return x0 - pad, x1 + pad, y0 - pad, y1 + pad
+
+
+def render_frames(run_path, out_dir, *, frames=None, every: int = 1, size=(800, 600), color_by: str = "speed",
+                  arrows: bool = True, clusters=None, arrow_scale: float | None = None, background="white",
+                  name: str | None = None, show_time: bool = True, resolution: int = 24) -> list[Path]:
+    """Draw frames of a run file offscreen and save them as PNG files.
+
+    The spheres are true spheres of their radius, the walls translucent slabs just outside
+    y = 0 and y = H spanning the cell width 0 <= x <= L, velocity arrows start in front of each
+    sphere's centre; the camera looks along -z at the monolayer (parallel projection, x to the
+    right, y up).
+
+    Parameters
+    ----------
+    run_path : HDF5 run file written by ``wallsd run``
+    out_dir : folder for the images (created if missing)
+    frames : None (all), an int or a list of frame indices (negative from the end)
+    every : int, keep every ``every``-th of those frames
+    size : (width, height) [pixels]
+    color_by : "speed" (|U|, viridis, one colour scale for all frames drawn), "cluster"
+        (``clusters`` labels, a categorical palette) or "none" (`SPHERE_COLOR`)
+    arrows : draw velocity arrows
+    clusters : integer labels, (N,), (T, N) for every frame or (len(frames drawn), N); needed
+        for ``color_by="cluster"``
+    arrow_scale : arrow length per unit speed [time]; default: the fastest sphere of the frames
+        drawn gets an arrow of 2 mean radii
+    background : any pyvista colour
+    name : stem of the file names (default: the run file's stem): NAME_00012.png for frame 12
+    show_time : write ``t = ...`` in the top left corner
+    resolution : sphere tessellation (theta points; phi gets 2/3 of that)
+
+    Returns the PNG paths in frame order. Raises SceneError for bad arguments and WallsdError
+    when offscreen rendering fails.
+    """
+    w, h = _check_size(size)
+    if color_by not in COLOR_BY:
+        raise SceneError(f"color_by: expected one of {', '.join(map(repr, COLOR_BY))}, got {color_by!r}")
+    if color_by == "cluster" and clusters is None:
+        raise SceneError("color_by='cluster' needs clusters= (integer labels per sphere)")
+    run = read_run(run_path)
+    idx = _frame_indices(run.n_frames, every, frames)
+    labels = _clusters_for(clusters, run, idx)
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    stem = name or Path(run_path).stem
+    r = run.radii
+    speeds = np.linalg.norm(run.velocities[idx], axis=-1)
+    vmax = float(speeds.max()) if speeds.size else 0.0
+    if arrow_scale is None:
+        arrow_scale = 2.0 * float(r.mean()) / vmax if vmax > 0 else 0.0
+    elif not (np.isfinite(arrow_scale) and arrow_scale >= 0):
+        raise SceneError(f"arrow_scale: expected a number >= 0, got {arrow_scale!r}")
+    draw_arrows = bool(arrows) and arrow_scale > 0 and vmax > 0
+
+    pv = import_pyvista()
+    pv.OFF_SCREEN = True
+    res_t, res_p = max(8, int(resolution)), max(6, int(round(2 * resolution / 3)))
+    try:
+        p = pv.Plotter(off_screen=True, window_size=(w, h))
+    except Exception as exc:  # VTK raises various types when no OpenGL context can be made
+        raise WallsdError(f"offscreen rendering is not available: {exc}") from None
+    paths = []
+    try:
+        p.set_background(background)
+        x0, x1, y0, y1 = _view_box(run, idx, arrow_scale if draw_arrows else 0.0)
+        zr = float(r.max())
+        H, L = run.height, run.period
+        if H is not None:
+            t = 0.03 * max(L, H)
+            zw = zr + 0.5
+            for b in ((0.0, L, -t, 0.0, -zw, zw), (0.0, L, H, H + t, -zw, zw)):
+                p.add_mesh(pv.Box(bounds=b), color=WALL_COLOR, opacity=0.35, smooth_shading=False,
+                           show_edges=False)
+        # spheres: one surface mesh, updated in place frame by frame
+        t0 = idx[0]
+        data = {"speed": np.linalg.norm(run.velocities[t0], axis=1)}
+        if color_by == "cluster":
+            data["rgb"] = cluster_colors(labels(t0))
+        sph = sphere_glyphs(run.positions[t0], r, point_data=data, theta_resolution=res_t, phi_resolution=res_p)
+        nv = sph.n_points // run.n_spheres
+        base = np.asarray(sph.points) - np.repeat(run.positions[t0], nv, axis=0)
+        kw = dict(smooth_shading=True, specular=0.3)
+        if color_by == "speed":
+            lut = pv.LookupTable(values=_viridis_values(), scalar_range=(0.0, max(vmax, 1e-12)))
+            p.add_mesh(sph, scalars="speed", cmap=lut, clim=(0.0, max(vmax, 1e-12)),
+                       scalar_bar_args={"title": "speed", "color": "black", "vertical": True,
+                                        "position_x": 0.86, "position_y": 0.15, "height": 0.65, "width": 0.05,
+                                        "title_font_size": 14, "label_font_size": 12, "fmt": "%.3g"},
+                       **kw)
+        elif color_by == "cluster":
+            p.add_mesh(sph, scalars="rgb", rgb=True, **kw)
+        else:
+            p.add_mesh(sph, color=SPHERE_COLOR, **kw)
+        arrow_mesh = None
+        arrow_geom = pv.Arrow(tip_length=0.3, tip_radius=0.12, shaft_radius=0.05)
+
+        def arrows_for(t):
+            pts = run.positions[t].copy()
+            pts[:, 2] += r + 0.05  # in front of the sphere, towards the camera
+            cloud = pv.PolyData(pts)
+            cloud.point_data["velocity"] = run.velocities[t]
+            cloud.point_data["length"] = arrow_scale * np.linalg.norm(run.velocities[t], axis=1)
+            return cloud.glyph(orient="velocity", scale="length", factor=1.0, geom=arrow_geom)
+
+        if draw_arrows:
+            arrow_mesh = arrows_for(t0)
+            p.add_mesh(arrow_mesh, color=ARROW_COLOR, lighting=False)
+        # camera: along -z, x right, y up, parallel projection fitting the box
+        # (with a colour bar the box fills the left `frac` of the image)
+        frac = 0.84 if color_by == "speed" else 1.0
+        scale = 0.5 * max(y1 - y0, (x1 - x0) / frac * h / w)
+        cx = 0.5 * (x0 + x1) + (2.0 * scale * w / h) * 0.5 * (1.0 - frac)
+        cy = 0.5 * (y0 + y1)
+        dist = 10.0 * max(x1 - x0, y1 - y0)
+        p.camera_position = [(cx, cy, dist), (cx, cy, 0.0), (0.0, 1.0, 0.0)]
+        p.enable_parallel_projection()
+        p.camera.parallel_scale = scale
+        p.camera.clipping_range = (dist - 4 * zr - 10, dist + 4 * zr + 10)
+        text = None
+        for k, t in enumerate(idx):
+            if k:
+                sph.points = base + np.repeat(run.positions[t], nv, axis=0)
+                sph.point_data["speed"] = np.repeat(np.linalg.norm(run.velocities[t], axis=1), nv)
+                if color_by == "cluster":
+                    sph.point_data["rgb"] = np.repeat(cluster_colors(labels(t)), nv, axis=0)
+                if arrow_mesh is not None:
+                    arrow_mesh.copy_from(arrows_for(t))
+            if show_time:
+                label = f"t = {run.time[t]:.4g}"
+                if text is None:
+                    text = p.add_text(label, position="upper_left", font_size=12, color="black", name="time")
+                else:
+                    text.set_text("upper_left", label)
+            path = out / f"{stem}_{t:05d}.png"
+            p.render()
+            p.screenshot(str(path))
+            paths.append(path)
+    finally:
+        p.close()
+    return paths
+
+
+# --------------------------------------------------------------------------------------
+# matplotlib helpers
+# --------------------------------------------------------------------------------------
+def _figure(figsize):
+    try:
+        from matplotlib.figure import Figure
+    except ImportError:
+        raise WallsdError("plotting needs matplotlib, which is not installed: pip install wallsd[plot] "
+                          "(or pip install matplotlib)") from None
+    return Figure(figsize=figsize, layout="constrained")
+
+
+def _columns(values, n: int, what: str) -> np.ndarray:
+    v = np.asarray(values, float)
+    if v.ndim == 1:
+        v = v[:, None]
+    if v.ndim != 2 or v.shape[0] != n:
+        raise SceneError(f"{what}: expected shape ({n},) or ({n}, k) to match the {n} abscissae, got {np.shape(values)}")
+    return v
+
+
+def _labels(labels, k: int):
+    if labels is None:
+        return [None] * k
+    labels = [labels] if isinstance(labels, str) else list(labels)
+    if len(labels) != k:
+        raise SceneError(f"labels: {len(labels)} labels for {k} curves")
+    return labels
+
+
+def plot_trace(times, values, path, *, labels=None, xlabel: str = "time", ylabel: str = "", title: str | None = None,
+               logy: bool = False, figsize=(6.4, 4.0), dpi: int = 120) -> Path:
+    """Line plot of one or more quantities against time, saved to ``path`` (format from the
+    extension, e.g. .png, .pdf, .svg).
+
+    Parameters
+    ----------
+    times : (T,)
+    values : (T,) or (T, k), one curve per column
+    labels : None, a string or k strings (legend)
+    """
+    t = np.asarray(times, float).ravel()
+    v = _columns(values, len(t), "values")
+    fig = _figure(figsize)
+    ax = fig.add_subplot()
+    for col, lab in zip(v.T, _labels(labels, v.shape[1])):
+        ax.plot(t, col, label=lab)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    if logy:
+        ax.set_yscale("log")
+    if title:
+        ax.set_title(title)
+    if labels is not None:
+        ax.legend()
+    ax.grid(True, alpha=0.3)
+    path = Path(path)
+    fig.savefig(path, dpi=dpi)
+    return path
+
+
+def plot_profile(y, values, path, *, height: float | None = None, labels=None, xlabel: str = "u_x",
+                 ylabel: str = "y", title: str | None = None, marker: str = "o", reference=None,
+                 figsize=(4.8, 5.0), dpi: int = 120) -> Path:
+    """A profile across the gap: ``values`` on the horizontal axis against the wall-normal
+    coordinate ``y`` on the vertical one, saved to ``path``.
+
+    Parameters
+    ----------
+    y : (B,) [length], e.g. bin centres
+    values : (B,) or (B, k), one profile per column (NaN where a bin is empty)
+    height : H; draws the walls y = 0 and y = H as horizontal lines
+    reference : optional callable y -> value (e.g. the Couette profile), drawn dashed
+    """
+    yy = np.asarray(y, float).ravel()
+    v = _columns(values, len(yy), "values")
+    fig = _figure(figsize)
+    ax = fig.add_subplot()
+    for col, lab in zip(v.T, _labels(labels, v.shape[1])):
+        ax.plot(col, yy, marker=marker, label=lab)
+    if reference is not None:
+        top = height if height is not None else float(np.nanmax(yy))
+        bot = 0.0 if height is not None else float(np.nanmin(yy))
+        ys = np.linspace(bot, top, 101)
+        ax.plot([reference(q) for q in ys], ys, "k--", lw=1, label="reference")
+    if height is not None:
+        for yw in (0.0, float(height)):
+            ax.axhline(yw, color="0.3", lw=2)
+        ax.set_ylim(-0.03 * height, 1.03 * height)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    if title:
+        ax.set_title(title)
+    if labels is not None or reference is not None:
+        ax.legend()
+    ax.grid(True, alpha=0.3)
+    path = Path(path)
+    fig.savefig(path, dpi=dpi)
+    return path
+
+
+# --------------------------------------------------------------------------------------
+# command line (wired into `wallsd` by cli.py)
+# --------------------------------------------------------------------------------------
+def parse_frames(text: str | None):
+    """``None``/"" -> all; "5" -> [5]; "0,4,-1" -> [0, 4, -1]; "0:20:2" -> range (as a slice
+    spec resolved later by `frame_list`)."""
+    if text is None or str(text).strip() == "":
+        return None
+    items = []
+    for part in str(text).split(","):
+        part = part.strip()
+        try:
+            if ":" in part:
+                bits = part.split(":")
+                if len(bits) > 3:
+                    raise ValueError
+                items.append(slice(*[int(b) if b.strip() else None for b in bits]))
+            else:
+                items.append(int(part))
+        except ValueError:
+            raise SceneError(f"--frames: expected integers, ranges start:stop[:step] or a comma list, got {text!r}") from None
+    return items
+
+
+def frame_list(spec, n: int):
+    """Resolve a `parse_frames` result against a run of ``n`` frames (None stays None)."""
+    if spec is None:
+        return None
+    out = []
+    for s in spec:
+        out.extend(range(n)[s] if isinstance(s, slice) else [s])
+    return out
+
+
+def _parse_size(text: str) -> tuple[int, int]:
+    try:
+        w, h = str(text).lower().split("x")
+        return _check_size((int(w), int(h)))
+    except (ValueError, SceneError):
+        raise SceneError(f"--size: expected WIDTHxHEIGHT in pixels, e.g. 800x600, got {text!r}") from None
+
+
+def _n_frames(run_path) -> int:
+    return read_run(run_path).n_frames
+
+
+def add_render_arguments(parser: argparse.ArgumentParser) -> argparse.ArgumentParser:
+    """Arguments of ``wallsd render``."""
+    parser.add_argument("run", help="HDF5 run file written by `wallsd run`")
+    parser.add_argument("--out", "-o", default=None, help="folder for the PNG files (default: RUN_frames next to the run file)")
+    parser.add_argument("--frames", default=None, help="frame indices: 5 | 0,4,-1 | 0:20:2 (default: all)")
+    parser.add_argument("--every", type=int, default=1, help="keep every n-th frame (default 1)")
+    parser.add_argument("--size", default="800x600", help="image size WIDTHxHEIGHT in pixels (default 800x600)")
+    parser.add_argument("--color-by", default="speed", choices=["speed", "none"],
+                        help="sphere colours: speed (default) or none; cluster colouring needs labels (Python API)")
+    parser.add_argument("--no-arrows", action="store_true", help="do not draw velocity arrows")
+    parser.add_argument("--quiet", "-q", action="store_true", help="no summary line")
+    return parser
+
+
+def cli_render(args) -> int:
+    """``wallsd render``: args from `add_render_arguments`. Returns exit code 0; raises
+    WallsdError (SceneError for bad input)."""
+    import time
+
+    spec = parse_frames(args.frames)
+    frames = frame_list(spec, _n_frames(args.run)) if spec is not None else None
+    out = args.out or str(Path(args.run).with_suffix("")) + "_frames"
+    t0 = time.perf_counter()
+    paths = render_frames(args.run, out, frames=frames, every=args.every, size=_parse_size(args.size),
+                          color_by=args.color_by, arrows=not args.no_arrows)
+    if not args.quiet:
+        print(f"wallsd: {len(paths)} frame(s) rendered to {out} in {time.perf_counter() - t0:.3g} s", file=sys.stderr)
+    return 0
+
+
+def add_vtk_arguments(parser: argparse.ArgumentParser) -> argparse.ArgumentParser:
+    """Arguments of ``wallsd vtk``."""
+    parser.add_argument("run", help="HDF5 run file written by `wallsd run`")
+    parser.add_argument("--out", "-o", default=None, help="folder for the VTK files (default: RUN_vtk next to the run file)")
+    parser.add_argument("--frames", default=None, help="frame indices: 5 | 0,4,-1 | 0:20:2 (default: all)")
+    parser.add_argument("--every", type=int, default=1, help="write every n-th frame (default 1)")
+    parser.add_argument("--quiet", "-q", action="store_true", help="no summary line")
+    return parser
+
+
+def cli_vtk(args) -> int:
+    """``wallsd vtk``: args from `add_vtk_arguments`. Returns exit code 0; raises WallsdError."""
+    import time
+
+    from .io.vtk import write_vtk
+
+    spec = parse_frames(args.frames)
+    frames = frame_list(spec, _n_frames(args.run)) if spec is not None else None
+    out = args.out or str(Path(args.run).with_suffix("")) + "_vtk"
+    t0 = time.perf_counter()
+    pvd = write_vtk(args.run, out, every=args.every, frames=frames)
+    if not args.quiet:
+        print(f"wallsd: VTK files in {out} ({time.perf_counter() - t0:.3g} s); open {pvd} in ParaView", file=sys.stderr)
+    return 0
+
+
+def _standalone(prog, add, func, argv) -> int:
+    parser = add(argparse.ArgumentParser(prog=prog))
+    args = parser.parse_args(argv)
+    try:
+        return func(args)
+    except WallsdError as exc:
+        print(f"{prog}: error: {exc}", file=sys.stderr)
+        return 2
+
+
+def main_render(argv=None) -> int:
+    """Standalone ``wallsd render`` (argv without the program name)."""
+    return _standalone("wallsd render", add_render_arguments, cli_render, argv)
+
+
+def main_vtk(argv=None) -> int:
+    """Standalone ``wallsd vtk`` (argv without the program name)."""
+    return _standalone("wallsd vtk", add_vtk_arguments, cli_vtk, argv)
