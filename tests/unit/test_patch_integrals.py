@@ -69,3 +69,20 @@ def test_additivity_covers_touching_and_self_cases():
 def test_symmetry_under_exchange():
     P, Q = [0.0, 1.0, 0.0, 0.5], [1.0, 1.7, 0.2, 0.9]
     assert np.allclose(integrals(P, Q), integrals(Q, P), rtol=1e-13)
+
+
+def test_point_force_rows_equal_dbb87_pair_block_with_point_source():
+    """The dedicated sphere <- point-force kernel used for the sphere-patch rows equals the F
+    columns of the general DBB87 pair block with source radius 0 (any receiver radius)."""
+    from wallsd._kernels.mobility import pair_block_work, pair_scratch
+    from wallsd._kernels.slit import point_force_rows
+
+    B, blk, e, EF, US, EL, ES = pair_scratch()
+    out = np.zeros((11, 3))
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        xa, yv = rng.normal(size=3) * 3, rng.normal(size=3) * 3
+        aa = rng.uniform(0.3, 3.0)
+        pair_block_work(xa, aa, yv, 0.0, B, blk, e, EF, US, EL, ES)
+        point_force_rows(xa, aa, yv, B, out)
+        assert np.abs(out - blk[:, :3]).max() <= 1e-14 * np.abs(blk[:, :3]).max()

@@ -315,36 +315,45 @@ def check_f64_vs_mp(quick: bool) -> tuple[float, float]:
 
 
 def check_published(report: list) -> dict:
+    """Max deviation from the printed tables in half-units of the last printed digit, with the
+    entries found to be wrong in print (README, 'Typos') excluded and reported separately."""
     out = {}
-    # GCB I tables, to half a unit in the last printed digit
     w = 0.0
     for al, *vals in GCB1:
-        eps = eps_of(al)
-        d = exact(eps)
+        d = exact(eps_of(al))
         for key, v in zip(("Ft", "Tt", "Fr", "Tr"), vals):
             dev = abs(d[key] - float(v)) / half_ulp(v)
-            if dev > 1.0:
-                report.append(f"GCB I alpha={al} {key}: ours {d[key]:.6g} vs printed {v}")
+            if (al, key) == (3.0, "Tt"):
+                out["gcb1_alpha3_Tt"] = d[key]
+                report.append(f"GCB I Table 1 alpha=3 T*_t: ours {d[key]:.7e} vs printed {v} "
+                              f"({dev:.1f} half-units; F*_r/T*_t = 4/3 holds to 1e-12)")
+                continue
             w = max(w, dev)
     out["gcb1_halfulp"] = w
     w = 0.0
     for al, v in BRENNER:
-        eps = eps_of(al)
-        dev = abs(exact(eps)["lamB"] - float(v)) / float(v)
-        w = max(w, dev) if al != 2.0 else w
+        lam = exact(eps_of(al))["lamB"]
         if al == 2.0:
-            out["brenner_alpha2"] = exact(eps)["lamB"] - float(v)
+            out["brenner_alpha2"] = lam - float(v)
+            continue
+        w = max(w, abs(lam - float(v)) / float(v))
     out["brenner_rel"] = w
     w = 0.0
     for al, fs, ts in GCB2:
-        eps = eps_of(al)
-        d = exact(eps)
+        d = exact(eps_of(al))
         w = max(w, abs(d["Fs"] - float(fs)) / half_ulp(fs), abs(d["Ts"] - float(ts)) / half_ulp(ts))
     out["gcb2_halfulp"] = w
     w = 0.0
     for al, st, sr in SHAT:
         d = exact(eps_of(al))
-        w = max(w, abs(d["YG"] - float(st)) / half_ulp(st), abs(-d["YH"] - float(sr)) / half_ulp(sr))
+        dev = max(abs(d["YG"] - float(st)) / half_ulp(st), abs(-d["YH"] - float(sr)) / half_ulp(sr))
+        if al == 0.05:
+            out["shat_alpha005"] = (d["YG"], -d["YH"])
+            report.append(f"fs 5.1 h/a=1.00125 (alpha=0.05): ours Shat_t {d['YG']:.6f}, Shat_r "
+                          f"{-d['YH']:.6f} vs printed {st}, {sr} (the printed pair is what N = 200 "
+                          "unknowns give: not converged)")
+            continue
+        w = max(w, dev)
     out["shat_halfulp"] = w
     return out
 
@@ -435,10 +444,12 @@ def main(argv=None) -> int:
     log(f"  fs 4.8 GCB II table: {pub['gcb2_halfulp']:.2f} half-units; fs 5.1 Shat table: "
         f"{pub['shat_halfulp']:.2f} half-units")
     notes.append(f"GCB I Tables 1-2 reproduced to {pub['gcb1_halfulp']:.2f} half-units of the last printed "
-                 f"digit (alpha=0.5 F*_t -2.15148 prints as -2.1514/-2.1515)")
+                 f"digit except alpha=3 T*_t (ours {pub['gcb1_alpha3_Tt']:.6e}, printed 8.7744e-6)")
     notes.append(f"Brenner Table 1 max rel {pub['brenner_rel']:.1e} (alpha=2 entry off by "
                  f"{pub['brenner_alpha2']:.1e})")
-    notes.append(f"fs 4.8 / 5.1 tables: {max(pub['gcb2_halfulp'], pub['shat_halfulp']):.2f} half-units")
+    notes.append(f"fs 4.8 / 5.1 tables: {max(pub['gcb2_halfulp'], pub['shat_halfulp']):.2f} half-units "
+                 f"except fs 5.1 alpha=0.05 (ours {pub['shat_alpha005'][0]:.6f}, {pub['shat_alpha005'][1]:.6f}; "
+                 "printed 3.76100, 0.575064 = under-converged)")
 
     log("reciprocity F*_r / T*_t = 4/3, far field (Swan & Brady inverse), free sphere ...")
     rec = 0.0

@@ -15,7 +15,7 @@ mu = 1. Patches are axis-aligned rectangles (x0, x1, z0, z1) on planes y = ys[p]
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 from .mobility import pair_block_work, pair_scratch, self_block
 from .patches import galerkin_stokeslet
@@ -93,6 +93,65 @@ def assemble_patch_patch(rects, ys, L, M, gx, gw, out, r0):
 
 
 @njit(cache=True)
+def point_force_rows(xa, aa, yv, B, out):
+    """(11, 3) DBB87 rows of sphere (xa, radius aa) for a unit point force at ``yv`` (a source of
+    radius 0): the same numbers as the F columns of `pair_block_work` with source radius 0, for
+    a fraction of the work. With r = xa - yv (mu = 1):
+
+        U = (1 + aa^2/6 Lap) J F,   Omega = (F x r) / (8 pi r^3),
+        E = (1 + aa^2/10 Lap) e,    e_ik = (r.F)(delta_ik - 3 r_i r_k / r^2) / (8 pi r^3),
+        Lap J_ij = (delta_ij/r^3 - 3 r_i r_j/r^5) / (4 pi),
+        Lap e_ik = -(3 (F_i r_k + F_k r_i + delta_ik r.F)/r^5 - 15 r_i r_k r.F/r^7) / (4 pi).
+    """
+    r0 = xa[0] - yv[0]
+    r1 = xa[1] - yv[1]
+    r2 = xa[2] - yv[2]
+    rr = r0 * r0 + r1 * r1 + r2 * r2
+    rn = np.sqrt(rr)
+    ir = 1.0 / rn
+    ir3 = ir / rr
+    ir5 = ir3 / rr
+    ir7 = ir5 / rr
+    rv = (r0, r1, r2)
+    c8 = 1.0 / (8.0 * PI)
+    c4 = 1.0 / (4.0 * PI)
+    f6 = aa * aa / 6.0
+    f10 = aa * aa / 10.0
+    for i in range(3):
+        for j in range(3):
+            dij = 1.0 if i == j else 0.0
+            J = c8 * (dij * ir + rv[i] * rv[j] * ir3)
+            LJ = c4 * (dij * ir3 - 3.0 * rv[i] * rv[j] * ir5)
+            out[i, j] = J + f6 * LJ
+    # Omega_i = eps_ijk F_j r_k / (8 pi r^3): column j (unit F_j)
+    out[3, 0] = 0.0
+    out[3, 1] = c8 * r2 * ir3
+    out[3, 2] = -c8 * r1 * ir3
+    out[4, 0] = -c8 * r2 * ir3
+    out[4, 1] = 0.0
+    out[4, 2] = c8 * r0 * ir3
+    out[5, 0] = c8 * r1 * ir3
+    out[5, 1] = -c8 * r0 * ir3
+    out[5, 2] = 0.0
+    for j in range(3):  # unit force along j: r.F = r_j
+        for m in range(5):
+            acc = 0.0
+            for i in range(3):
+                for k in range(3):
+                    bm = B[m, i, k]
+                    if bm == 0.0:
+                        continue
+                    dik = 1.0 if i == k else 0.0
+                    e = c8 * rv[j] * (dik - 3.0 * rv[i] * rv[k] / rr) * ir3
+                    fi = 1.0 if i == j else 0.0
+                    fk = 1.0 if k == j else 0.0
+                    le = -c4 * (3.0 * (fi * rv[k] + fk * rv[i] + dik * rv[j]) * ir5
+                                - 15.0 * rv[i] * rv[k] * rv[j] * ir7)
+                    acc += bm * (e + f10 * le)
+            out[6 + m, j] = acc
+
+
+@njit(cache=True)
 def sphere_patch_rows(xa, aa, R, yq, L, M, gx, gw, out, scratch, y):
     """(11, 3) sum over images of the patch-averaged DBB87 rows of sphere (xa, aa) for a unit
     point force spread over rectangle R on y = yq. ``gx, gw`` (3, 6): Gauss rules of 2, 4 and 6
@@ -124,22 +183,23 @@ def sphere_patch_rows(xa, aa, R, yq, L, M, gx, gw, out, scratch, y):
                     for p2 in range(ng):
                         y[2] = R[2] + lz * (sz + 0.5 * (gx[rule, p2] + 1.0)) / k
                         w = gw[rule, p1] * gw[rule, p2] * norm
-                        pair_block_work(xa, aa, y, 0.0, B, blk, e, EF, US, EL, ES)
+                        point_force_rows(xa, aa, y, B, blk)
                         for i in range(11):
                             for j in range(3):
                                 out[i, j] += w * blk[i, j]
 
 
-@njit(cache=True)
+@njit(cache=True, parallel=True)
 def assemble_sphere_patch(pos, radii, local, rects, ys, L, M, gx, gw, out):
-    """out (n m, 3 P): sphere rows (local components) x patch columns."""
+    """out (n m, 3 P): sphere rows (local components) x patch columns (threads over spheres;
+    each entry is written by one thread, so the result does not depend on the thread count)."""
     n = pos.shape[0]
     m = local.shape[0]
     P = rects.shape[0]
-    blk = np.empty((11, 3))
-    scratch = pair_scratch()
-    y = np.empty(3)
-    for a in range(n):
+    for a in prange(n):
+        blk = np.empty((11, 3))
+        scratch = pair_scratch()
+        y = np.empty(3)
         for q in range(P):
             sphere_patch_rows(pos[a], radii[a], rects[q], ys[q], L, M, gx, gw, blk, scratch, y)
             for pi in range(m):

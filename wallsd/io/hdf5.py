@@ -11,6 +11,8 @@ Layout::
     /frames/stresslets    (T, N, 3, 3)  [force length]   (FTS level only)
     /frames/wall_forces   (T, 2, 3)     [force]  excess per period, bottom/top (walls only)
     /frames/wall_velocities (T, 2, 3)   [velocity] bottom/top (walls only)
+    /frames/shear_rate, sigma_xy, eta_wall, eta_stresslet, N1, N2  (T,)  rheology per frame
+                          (walls only; `wallsd.rheology`; the last three at FTS level)
     /checkpoint           attrs: time, step, dt (next adaptive step, NaN for Euler); datasets
                           positions (N, 3) and far_ref (N, 3, multiple time stepping only),
                           rewritten every step
@@ -29,6 +31,11 @@ import h5py
 import numpy as np
 
 from .. import __version__
+
+
+#: Per-frame rheology written between walls (`wallsd.rheology.observables`); the last three
+#: need stresslets (FTS level).
+OBSERVABLES = ("shear_rate", "sigma_xy", "eta_wall", "eta_stresslet", "N1", "N2")
 
 
 def git_commit() -> str:
@@ -93,6 +100,8 @@ class H5Writer:
         if scene.walls is not None:
             for name in ("wall_forces", "wall_velocities"):
                 g.create_dataset(name, (0, 2, 3), maxshape=(None, 2, 3), dtype="f8", chunks=(64, 2, 3))
+            for name in OBSERVABLES if self.has_s else OBSERVABLES[:3]:
+                g.create_dataset(name, (0,), maxshape=(None,), dtype="f8", chunks=(256,))
         c = self.f.create_group("checkpoint")
         c.create_dataset("positions", data=np.asarray(scene.spheres.positions))
         c.attrs["time"] = 0.0
@@ -121,6 +130,12 @@ class H5Writer:
         if "wall_forces" in g:
             g["wall_forces"][t] = solution.wall_forces
             g["wall_velocities"][t] = solution.wall_velocities
+            from ..rheology import observables
+
+            ob = observables(self.scene.with_positions(state.positions), solution)
+            for name in OBSERVABLES:
+                if name in g:
+                    g[name][t] = ob[name]
         self.f.flush()
 
     def checkpoint(self, state) -> None:

@@ -1,0 +1,179 @@
+"""Couette-cell virtual experiments: build a cell, shear it, record the rheology.
+
+Units: sphere radius a = 1, viscosity mu = 1, velocity scale the relative wall speed dU (set
+velocity) so that time is in a/dU; for set force the stress scale is mu dU/H with the dU of the
+particle-free cell.
+
+* `couette_cell` makes a scene: a random non-overlapping monolayer (`wallsd.configs`) of n
+  spheres at areal fraction phi_A in a cell of height H and period L, driven by the top wall's
+  velocity (set velocity) or by a shear stress (set force, "creep").
+* `shear` runs it (`wallsd.Simulation`) and records per step the wall-route and stresslet-route
+  relative viscosities, N1, N2, the wall velocity, and the lubrication-connected clusters
+  (largest size, whether one spans the gap), plus the positions and velocities for profiles.
+* `ShearResult.summary()` gives block-averaged means with standard errors
+  (`wallsd.observables.block_average`).
+"""
+
+from __future__ import annotations
+
+import math
+import time as _time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .configs import random_monolayer
+from .errors import SceneError
+from .observables import block_average, clusters, spanning_clusters
+from .rheology import observables
+from .scene import Scene
+
+#: Surface gap [a] below which two spheres (or a sphere and a wall) count as connected in a cluster.
+CLUSTER_GAP = 0.1
+
+
+def couette_cell(n: int = 49, phi_area: float = 0.4, *, height: float | None = None, aspect: float = 1.0,
+                 wall_speed: float = 1.0, shear_stress: float | None = None, seed: int = 0,
+                 lubrication: bool = True, repulsion: tuple[float, float] | None = None,
+                 polydisperse=None, patch_size: float = 1.0, patch_growth: float = 1.4, images: int = 2,
+                 dt: float = 0.1, tolerance: float = 1e-3, duration: float | None = None, steps: int = 100,
+                 far_field_refresh: float = 0.0, min_gap: float = 0.05, wall_gap: float = 0.05,
+                 output: str = "wallsd_couette.h5", name: str | None = None) -> Scene:
+    """A Couette-cell scene with a random start.
+
+    Parameters
+    ----------
+    n : number of spheres; phi_area : areal fraction sum(pi a^2)/(L H) of the monolayer
+    height : H [a]; None: from ``aspect`` = L/H (the seed's cell: n = 49, phi_A = 0.4, L = H gives
+        H = 19.6, a/H = 0.051)
+    wall_speed : top-wall x velocity (set velocity; bottom at rest)
+    shear_stress : if given, set force instead: the top wall is driven by this shear stress
+    seed : random start; lubrication : two-sphere and particle-wall lubrication
+    repulsion : (F0, tau) of the interparticle repulsion, or None
+    polydisperse : (ratio, fraction) passed to `wallsd.configs.random_monolayer`
+    patch_size, patch_growth, images : the patch walls (`[walls]`)
+    dt, tolerance, duration, steps : `[run]` (Heun, adaptive)
+    far_field_refresh : `[numerics]` multiple time stepping
+    min_gap, wall_gap : [a] smallest gaps of the random start
+    """
+    if height is None:
+        a = 1.0 if polydisperse is None else None
+        if a is None:
+            raise SceneError("couette_cell: give height explicitly for polydisperse cells")
+        height = math.sqrt(n * math.pi / (phi_area * aspect))
+    pos, radii, L = random_monolayer(n, phi_area, height, None, polydisperse=polydisperse, min_gap=min_gap,
+                                     wall_gap=wall_gap, seed=seed)
+    walls = {"height": float(height), "period": float(L), "patch_size": patch_size, "patch_growth": patch_growth,
+             "images": images}
+    if shear_stress is None:
+        walls["top_velocity"] = [float(wall_speed), 0.0, 0.0]
+    else:
+        walls["shear_stress"] = float(shear_stress)
+    d = {
+        "name": name or f"couette n={n} phi_A={phi_area:g} H={height:.4g} seed={seed}",
+        "spheres": {"positions": pos.tolist(), "radii": radii.tolist()},
+        "walls": walls,
+        "numerics": {"far_field_refresh": far_field_refresh},
+        "run": {"dt": dt, "tolerance": tolerance, "steps": steps, "output": output},
+    }
+    if duration is not None:
+        d["run"]["duration"] = duration
+    if lubrication:
+        d["lubrication"] = {"cutoff": 2.0}
+    if repulsion is not None:
+        d["interparticle"] = {"F0": float(repulsion[0]), "tau": float(repulsion[1])}
+    return Scene.from_dict(d)
+
+
+@dataclass
+class ShearResult:
+    """Per-step records of a shear run (all arrays over the recorded frames)."""
+
+    scene: Scene
+    time: list = field(default_factory=list)
+    eta_wall: list = field(default_factory=list)
+    eta_stresslet: list = field(default_factory=list)
+    N1: list = field(default_factory=list)
+    N2: list = field(default_factory=list)
+    wall_velocity: list = field(default_factory=list)
+    largest_cluster: list = field(default_factory=list)
+    spanning: list = field(default_factory=list)
+    positions: list = field(default_factory=list)
+    velocities: list = field(default_factory=list)
+    wall_time: float = 0.0
+    stats: dict = field(default_factory=dict)
+
+    def arrays(self) -> dict:
+        """The records as numpy arrays."""
+        names = ("time", "eta_wall", "eta_stresslet", "N1", "N2", "wall_velocity", "largest_cluster",
+                 "spanning", "positions", "velocities")
+        return {k: np.asarray(getattr(self, k)) for k in names}
+
+    def summary(self, skip: float = 0.0) -> dict:
+        """Block averages (mean, standard error) of the traces after time ``skip``."""
+        a = self.arrays()
+        keep = a["time"] >= skip
+        out = {}
+        for k in ("eta_wall", "eta_stresslet", "N1", "N2", "wall_velocity"):
+            v = a[k][keep]
+            if len(v) >= 2 and np.all(np.isfinite(v)):
+                b = block_average(v)
+                out[k] = (float(b.mean), float(b.stderr))
+        out["spanning_fraction"] = float(np.mean(a["spanning"][keep])) if keep.any() else float("nan")
+        return out
+
+
+class _Recorder:
+    def __init__(self, res: ShearResult, every: int):
+        self.res = res
+        self.every = every
+
+    def frame(self, state, sol) -> None:
+        if state.step % self.every:
+            return
+        sc = self.res.scene.with_positions(state.positions)
+        ob = observables(sc, sol)
+        r = self.res
+        if r.time and r.time[-1] == state.time:
+            return
+        r.time.append(state.time)
+        r.eta_wall.append(ob["eta_wall"])
+        r.eta_stresslet.append(ob.get("eta_stresslet", np.nan))
+        r.N1.append(ob.get("N1", np.nan))
+        r.N2.append(ob.get("N2", np.nan))
+        r.wall_velocity.append(float(sol.wall_velocities[1, 0]))
+        x, a = state.positions, sc.spheres.radii
+        lab = clusters(x, a, float(sc.walls.period), CLUSTER_GAP)
+        r.largest_cluster.append(int(np.bincount(lab).max()))
+        span = spanning_clusters(x, a, lab, float(sc.walls.height), CLUSTER_GAP)
+        r.spanning.append(len(span) > 0)
+        r.positions.append(np.array(x))
+        r.velocities.append(np.array(sol.velocities))
+
+    def checkpoint(self, state) -> None:
+        pass
+
+    def close(self) -> None:
+        pass
+
+
+def shear(scene: Scene, *, writers=(), record_every: int = 1) -> ShearResult:
+    """Run a Couette-cell scene (set velocity or set force) and record its rheology per step.
+
+    Parameters
+    ----------
+    scene : Scene with [walls] (e.g. from `couette_cell`); its [run] sets the length
+    writers : extra writers (e.g. `wallsd.io.hdf5.H5Writer`, `wallsd.simulation.ProgressWriter`)
+    record_every : record every this many steps
+    """
+    from .simulation import Simulation
+
+    if scene.walls is None:
+        raise SceneError("shear: the scene has no [walls]; a Couette-cell experiment needs them")
+    res = ShearResult(scene)
+    sim = Simulation(scene, writers=[_Recorder(res, record_every), *writers])
+    t0 = _time.perf_counter()
+    sim.run()
+    res.wall_time = _time.perf_counter() - t0
+    res.stats = dict(sim.stats)
+    return res

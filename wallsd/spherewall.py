@@ -1,0 +1,312 @@
+"""Exact sphere-plane resistance scalar functions (one rigid sphere near one plane wall).
+
+The 11 functions ``XA YA YB XC YC XG YG YH XM YM ZM`` of a sphere of radius ``a`` whose centre
+is at distance ``h`` from a plane wall, as functions of the scaled gap
+
+    eps = (h - a)/a        in GAP_RANGE = [1e-6, 1e3]   (h/a up to 1001).
+
+They are the sphere-plane analogues of the two-sphere "11" functions of `wallsd.twosphere`: the
+wall plays the role of a second sphere of infinite radius.  Same normalization (Kim & Karrila
+1991 sec. 11.3, "KK"): A by ``6 pi mu a``, B by ``4 pi mu a^2``, C by ``8 pi mu a^3``, G by
+``4 pi mu a^2``, H by ``8 pi mu a^3``, M by ``(20/3) pi mu a^3``; same tensor forms
+(`wallsd._kernels.lubrication`) with
+
+    d = unit vector FROM THE SPHERE TOWARDS THE WALL      (d = -e_y for the bottom wall y = 0)
+
+and the same sign convention (J&O 1984): force, torque and stresslet exerted **by the sphere on
+the fluid**, velocities relative to the wall (which is at rest in the frame of these functions)::
+
+    F = 6 pi mu a [XA d d + YA (I - d d)] . U  +  4 pi mu a^2 YB  d x Omega   (= B^T . Omega)
+    L = 4 pi mu a^2 YB  U x d  +  8 pi mu a^3 [XC d d + YC (I - d d)] . Omega
+    S_ij = G_ijk U_k + H_ijk Omega_k - M_ijkl E_kl                 (plus F, L from E by symmetry)
+
+E.g. a sphere above the bottom wall translating with U e_x feels (on the sphere) the drag
+``-6 pi mu a YA U e_x`` and the torque ``+4 pi mu a^2 YB U e_z`` (YB < 0: it is turned to roll
+in the direction of motion).  Relation to the papers' functions (forces on the sphere, wall
+normal z; details in tools/sphere_wall/README.md)::
+
+    XA = lambda_B (Brenner 1961)        YA = -F*_t        YB = -2 T*_t = -(3/2) F*_r
+    XC = X^C (Jeffery 1915)             YC = -T*_r        (O'Neill 1964; Dean & O'Neill 1963; GCB 1967 I)
+    YG = -(3/2)(h/a)(F*_t + F*_s) - T*_t     YH = (T*_s + T*_r)/2 + (3/4)(h/a) F*_r
+                                             (F*_s, T*_s: sphere held fixed in shear, GCB 1967 II)
+
+Exact and approximate functions
+-------------------------------
+* **Exact** (`EXACT` = XA YA YB XC YC YG YH): tabulated from the exact bipolar-coordinate
+  solutions; measured accuracy better than 1e-11 relative everywhere in `GAP_RANGE`
+  (interpolation error ~1e-12; tools/sphere_wall/README.md).
+* **Approximate** (`APPROXIMATE` = XG XM YM ZM): no exact sphere-plane solution is available
+  for the stresslet of a sphere translating normal to the wall nor for a sphere held fixed in a
+  strain near it.  These entries are **only the leading near-contact singular terms** (the
+  lambda -> infinity limits of Jeffrey 1992's two-sphere lubrication forms, formulas.md 5.2)::
+
+      XG = (3/2)/eps - (6/5) ln(1/eps)      XM = (3/5)/eps - (27/25) ln(1/eps)
+      YM = (24/25) ln(1/eps)                ZM = 0   (no singular term)
+
+  They are meant for a lubrication correction near contact only; they are **not** the full
+  functions (which tend to 0, 1, 1, 1 far from the wall), they have no O(1) constant, and for
+  eps >~ 1 they are meaningless (the logarithms change sign).  Callers must taper or cut
+  them off (e.g. `wallsd.wall_lubrication`).
+"""
+from __future__ import annotations
+
+import threading
+from importlib import resources
+
+import numpy as np
+from numba import njit
+
+from .errors import SceneError
+
+__all__ = [
+    "FUNCTION_NAMES",
+    "EXACT",
+    "APPROXIMATE",
+    "GAP_RANGE",
+    "resistance_scalars",
+    "near_contact_expansion",
+    "gcb_functions",
+    "table_provenance",
+]
+
+#: Names of the returned functions, in the order of the last axis of `resistance_scalars`.
+FUNCTION_NAMES: tuple[str, ...] = ("XA", "YA", "YB", "XC", "YC", "XG", "YG", "YH", "XM", "YM", "ZM")
+#: Functions computed from exact sphere-plane solutions.
+EXACT: tuple[str, ...] = ("XA", "YA", "YB", "XC", "YC", "YG", "YH")
+#: Functions given only by their near-contact singular terms (see the module docstring).
+APPROXIMATE: tuple[str, ...] = ("XG", "XM", "YM", "ZM")
+#: Supported scaled gaps eps = (h - a)/a (inclusive).
+GAP_RANGE: tuple[float, float] = (1e-6, 1e3)
+
+#: Singular terms of the approximate functions: (coefficient of 1/eps, of ln(1/eps)).
+_APPROX_SING = {"XG": (1.5, -1.2), "XM": (0.6, -1.08), "YM": (0.0, 0.96), "ZM": (0.0, 0.0)}
+
+_DATA_NAME = "sphere_wall_resistance.npz"
+_FORMAT_VERSION = 1
+_LOCK = threading.Lock()
+_TABLE = None
+_EXACT_POS = np.array([FUNCTION_NAMES.index(n) for n in EXACT], dtype=np.int64)
+_APPROX_POS = np.array([FUNCTION_NAMES.index(n) for n in APPROXIMATE], dtype=np.int64)
+_APPROX_A = np.array([_APPROX_SING[n][0] for n in APPROXIMATE])
+_APPROX_B = np.array([_APPROX_SING[n][1] for n in APPROXIMATE])
+
+
+class _Table:
+    """Contents of the packaged npz (loaded once)."""
+
+    def __init__(self, z):
+        version = int(z["format_version"]) if "format_version" in z.files else -1
+        if version != _FORMAT_VERSION:
+            raise RuntimeError(f"{_DATA_NAME}: format version {version}, expected {_FORMAT_VERSION}; "
+                               "regenerate it with tools/sphere_wall/generate.py")
+        names = tuple(str(x) for x in z["function_names"])
+        if names != EXACT:
+            raise RuntimeError(f"{_DATA_NAME}: unexpected function order {names}, expected {EXACT}")
+        self.breaks = np.ascontiguousarray(z["breaks"], dtype=np.float64)
+        self.coefs = np.ascontiguousarray(z["coefs"], dtype=np.float64)     # (panel, deg+1, 7)
+        self.near = np.ascontiguousarray(z["near"], dtype=np.bool_)
+        sing = np.asarray(z["sing"], dtype=np.float64)
+        far = np.asarray(z["far"], dtype=np.float64)
+        self.sing_a, self.sing_b = sing[:, 0].copy(), sing[:, 1].copy()
+        self.far_inf, self.far_pow = far[:, 0].copy(), far[:, 1].astype(np.int64)
+        self.near_expansion = np.asarray(z["near_expansion"], dtype=np.float64)
+        self.provenance = str(z["provenance"])
+        lo, hi = (float(v) for v in z["gap_range"])
+        if (lo, hi) != GAP_RANGE:
+            raise RuntimeError(f"{_DATA_NAME}: gap range {(lo, hi)} differs from GAP_RANGE {GAP_RANGE}")
+
+
+def _table() -> _Table:
+    global _TABLE
+    if _TABLE is None:
+        with _LOCK:
+            if _TABLE is None:
+                ref = resources.files("wallsd") / "data" / _DATA_NAME
+                with ref.open("rb") as fh:
+                    with np.load(fh) as z:
+                        _TABLE = _Table(z)
+    return _TABLE
+
+
+def table_provenance() -> str:
+    """Provenance string stored in the packaged table (generator, date, methods, checks)."""
+    return _table().provenance
+
+
+def _check_gaps(eps, who: str) -> np.ndarray:
+    try:
+        e = np.asarray(eps, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise SceneError(f"{who}: the scaled gap eps = (h - a)/a must be a real number or an array of "
+                         f"them; got {eps!r} ({exc}); pass floats (h = centre-to-wall distance, "
+                         "a = radius)") from None
+    if e.size == 0:
+        return e
+    if e.min() >= GAP_RANGE[0] and e.max() <= GAP_RANGE[1]:     # fast path (False for NaN)
+        return e
+    if np.any(np.isnan(e)):
+        raise SceneError(f"{who}: the scaled gap eps = (h - a)/a contains NaN (first at flat index "
+                         f"{int(np.flatnonzero(np.isnan(e.ravel()))[0])}); expected finite values in "
+                         f"[{GAP_RANGE[0]:g}, {GAP_RANGE[1]:g}]; check the sphere positions and radii")
+    lo, hi = GAP_RANGE
+    if np.any(e <= 0.0):
+        v = float(e[e <= 0.0].ravel()[0])
+        raise SceneError(f"{who}: scaled gap eps = (h - a)/a = {v!r} <= 0 means the sphere touches or "
+                         f"crosses the wall; expected eps in [{lo:g}, {hi:g}]; reduce the time step or add "
+                         "a repulsive sphere-wall force so that the gap stays positive")
+    if np.any(e < lo):
+        v = float(e[e < lo].ravel()[0])
+        raise SceneError(f"{who}: scaled gap eps = (h - a)/a = {v:g} is below the tabulated range "
+                         f"[{lo:g}, {hi:g}]; gaps this small are below any physical roughness or "
+                         "film thickness: clamp eps to a minimum gap (>= 1e-6) or add a short-range "
+                         "repulsive force")
+    if np.any(e > hi):
+        v = float(e[e > hi].ravel()[0])
+        raise SceneError(f"{who}: scaled gap eps = (h - a)/a = {v:g} is above the tabulated range "
+                         f"[{lo:g}, {hi:g}] (h/a > {1 + hi:g}); there the wall's effect is far field: "
+                         "use the far-field (Blake image) mobility instead, or skip the sphere-plane "
+                         "correction beyond a cutoff")
+    return e
+
+
+@njit(cache=True)
+def _evaluate(e, breaks, coefs, near, sing_a, sing_b, far_inf, far_pow, approx_a, approx_b,
+              exact_pos, approx_pos, out):
+    """Fill out (n, 11): piecewise Chebyshev (Clenshaw) for the exact functions, closed forms
+    for the approximate ones.  e: validated flat gaps (n,)."""
+    npan = breaks.size - 1
+    deg = coefs.shape[1] - 1
+    m = coefs.shape[2]
+    for i in range(e.size):
+        x = e[i]
+        u = np.log(x)
+        p = np.searchsorted(breaks, u, side="right") - 1
+        if p < 0:
+            p = 0
+        elif p > npan - 1:
+            p = npan - 1
+        lo = breaks[p]
+        hi = breaks[p + 1]
+        t = (2.0 * u - lo - hi) / (hi - lo)
+        t2 = 2.0 * t
+        for j in range(m):
+            b1 = 0.0
+            b2 = 0.0
+            for k in range(deg, 0, -1):
+                b1, b2 = t2 * b1 - b2 + coefs[p, k, j], b1
+            g = t * b1 - b2 + coefs[p, 0, j]
+            if near[p]:
+                out[i, exact_pos[j]] = g + sing_a[j] / x - sing_b[j] * u
+            else:
+                out[i, exact_pos[j]] = far_inf[j] + g / (1.0 + x) ** far_pow[j]
+        for j in range(approx_pos.size):
+            out[i, approx_pos[j]] = approx_a[j] / x - approx_b[j] * u
+
+
+def resistance_scalars(eps) -> np.ndarray:
+    """The 11 sphere-plane resistance scalars, KK normalization, at scaled gap(s) ``eps``.
+
+    Parameters
+    ----------
+    eps : float or array_like
+        Scaled gap ``(h - a)/a`` [dimensionless] (h: centre-to-wall distance, a: radius), every
+        value in `GAP_RANGE` = [1e-6, 1e3].
+
+    Returns
+    -------
+    ndarray, shape ``eps.shape + (11,)``, float64
+        ``XA YA YB XC YC XG YG YH XM YM ZM`` (order of `FUNCTION_NAMES`); tensor forms and sign
+        convention in the module docstring (d from the sphere towards the wall; force, torque and
+        stresslet on the fluid).  XA, YA, YB, XC, YC, YG, YH are exact (relative error < 1e-11);
+        **XG, XM, YM, ZM are only the near-contact singular terms** ``(3/2)/eps - (6/5) ln(1/eps)``,
+        ``(3/5)/eps - (27/25) ln(1/eps)``, ``(24/25) ln(1/eps)`` and 0 -- approximate, for
+        lubrication corrections near contact, meaningless for eps >~ 1.
+
+    Raises
+    ------
+    SceneError (a ValueError)
+        non-numeric input, NaN, ``eps <= 0`` (sphere touching or crossing the wall), or eps
+        outside `GAP_RANGE`.
+
+    Notes
+    -----
+    Piecewise Chebyshev interpolation (11 panels, degree 16, in ln eps) of the smooth remainders
+    left after removing the near-contact singular terms (eps <= 1) or the far-field decay
+    (eps >= 1); see tools/sphere_wall/README.md.  Cost ~0.1-0.2 microseconds per gap for
+    arrays of ~1000 gaps (plus ~30 microseconds per call).
+    """
+    e = _check_gaps(eps, "spherewall.resistance_scalars")
+    shape = e.shape
+    flat = np.ascontiguousarray(e.ravel())
+    out = np.empty((flat.size, len(FUNCTION_NAMES)))
+    if flat.size == 0:
+        return out.reshape(shape + (len(FUNCTION_NAMES),))
+    tab = _table()
+    _evaluate(flat, tab.breaks, tab.coefs, tab.near, tab.sing_a, tab.sing_b, tab.far_inf,
+              tab.far_pow, _APPROX_A, _APPROX_B, _EXACT_POS, _APPROX_POS, out)
+    return out.reshape(shape + (len(FUNCTION_NAMES),))
+
+
+def near_contact_expansion() -> dict:
+    """Near-contact expansion of each function, KK normalization.
+
+    ``f(eps) = a/eps + b ln(1/eps) + c0 + c1 eps ln(1/eps) + O(eps)`` as ``eps -> 0``.
+
+    Returns
+    -------
+    dict
+        ``{name: (a, b, c0, c1)}`` for the 11 names of `FUNCTION_NAMES`.  For the exact
+        functions a, b are the known analytic coefficients (Cox & Brenner 1967, GCB 1967,
+        formulas.md 4.3-4.7, 5.1) and c0, c1 were fitted by the generator to the exact solutions
+        on eps in [1e-6, 1e-2] (c0 stable to ~1e-10, e.g. XA 0.9712799, YA 0.9542937,
+        XC = zeta(3) with c1 = -1/2).  For XG, XM, YM, ZM (approximate) c0 = c1 = 0: only the
+        singular terms are known and that is what `resistance_scalars` returns.
+    """
+    tab = _table()
+    out = {}
+    for name in FUNCTION_NAMES:
+        if name in EXACT:
+            i = EXACT.index(name)
+            co = tab.near_expansion[i]
+            out[name] = (float(tab.sing_a[i]), float(tab.sing_b[i]), float(co[0]), float(co[1]))
+        else:
+            a, b = _APPROX_SING[name]
+            out[name] = (a, b, 0.0, 0.0)
+    return out
+
+
+def gcb_functions(eps) -> dict:
+    """The classical sphere-plane functions in the papers' notation, from the same table.
+
+    Forces and torques exerted by the fluid **on the sphere**, wall normal z into the fluid,
+    motion and shear along x (Goldman, Cox & Brenner 1967 I and II):
+    ``F_x = 6 pi mu a (U F*_t + a Omega F*_r) + 6 pi mu a h gamma F*_s``,
+    ``T_y = 8 pi mu a^2 (U T*_t + a Omega T*_r) + 4 pi mu a^3 gamma T*_s``, ambient flow
+    ``gamma z e_x``; ``lambda_B`` = normal drag / (6 pi mu a U) (Brenner 1961) and
+    ``XC_pl`` = normal-rotation couple / (8 pi mu a^3 Omega) (Jeffery 1915).
+
+    Parameters
+    ----------
+    eps : float or array_like
+        Scaled gap(s) (h - a)/a in `GAP_RANGE`.
+
+    Returns
+    -------
+    dict of ndarray (shape of eps)
+        keys ``lambda_B, XC_pl, Ft, Tt, Fr, Tr, Fs, Ts``.
+    """
+    e = _check_gaps(eps, "spherewall.gcb_functions")
+    f = resistance_scalars(e)
+    XA, YA, YB, XC, YC, YG, YH = (f[..., FUNCTION_NAMES.index(n)] for n in EXACT)
+    h = 1.0 + e
+    return {
+        "lambda_B": XA,
+        "XC_pl": XC,
+        "Ft": -YA,
+        "Tt": -0.5 * YB,
+        "Fr": -(2.0 / 3.0) * YB,
+        "Tr": -YC,
+        "Fs": YA - (2.0 / 3.0) * (YG - 0.5 * YB) / h,
+        "Ts": h * YB + YC + 2.0 * YH,
+    }
+
