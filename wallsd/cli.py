@@ -113,7 +113,60 @@ def build_parser() -> argparse.ArgumentParser:
     c = sub.add_parser("check", help="validate a scene file")
     c.add_argument("scene")
     c.set_defaults(func=_cmd_check)
+    from .render import add_render_arguments, add_vtk_arguments
+
+    rd = sub.add_parser("render", help="draw frames of a run file offscreen to PNG (pyvista)")
+    add_render_arguments(rd)
+    rd.set_defaults(func=_cmd_render)
+    vt = sub.add_parser("vtk", help="write a run file's frames and walls as VTK files with a ParaView .pvd")
+    add_vtk_arguments(vt)
+    vt.set_defaults(func=_cmd_vtk)
+    rp = sub.add_parser("report", help="summary table of a run file's rheology (block-averaged)")
+    rp.add_argument("run", help="HDF5 run file written by `wallsd run`")
+    rp.add_argument("--skip", type=float, default=0.0, help="leave out frames before this time")
+    rp.set_defaults(func=_cmd_report)
     return p
+
+
+def _cmd_render(args) -> int:
+    from .render import cli_render
+
+    return cli_render(args)
+
+
+def _cmd_vtk(args) -> int:
+    from .render import cli_vtk
+
+    return cli_vtk(args)
+
+
+def _cmd_report(args) -> int:
+    import h5py
+    import numpy as np
+
+    from .io.hdf5 import OBSERVABLES, _open_run_file
+    from .observables import block_average
+
+    with _open_run_file(args.run) as f:
+        g = f["frames"]
+        t = np.array(g["time"])
+        keep = t >= args.skip
+        print(f"{args.run}: {len(t)} frames, t = {t[0]:.4g} .. {t[-1]:.4g}" if len(t) else f"{args.run}: no frames")
+        names = [n for n in OBSERVABLES if n in g]
+        if not names:
+            print("no rheology in this file (a scene without walls)")
+            return 0
+        print(f"{'quantity':<14} {'mean':>12} {'std. error':>12} {'blocks':>7}")
+        for n in names:
+            v = np.array(g[n])[keep]
+            v = v[np.isfinite(v)]
+            if len(v) < 2:
+                print(f"{n:<14} {'n/a':>12}")
+                continue
+            b = block_average(v)
+            flag = "" if b.converged else "  (not converged: run longer)"
+            print(f"{n:<14} {b.mean:>12.6g} {b.stderr:>12.3g} {b.n_blocks:>7d}{flag}")
+    return 0
 
 
 def main(argv=None) -> int:
