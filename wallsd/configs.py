@@ -14,13 +14,14 @@ Random sequential addition jams near phi_area ~ 0.55, so the spheres are packed 
 
 1. centres uniformly at random in the strips a_i + wall_gap <= y_i <= H - a_i - wall_gap;
 2. minimise the overlap energy E = (1/2) sum_{i<j} max(0, d_ij - r_ij)^2, with the contact
-   distance d_ij = a_i + a_j + min_gap + margin and r_ij the minimum-image distance, by
-   L-BFGS-B with the wall strips as exact bounds on y. Below the jamming fraction of the
-   confined disks (~0.8) the minimum is E = 0: a configuration with every gap >= min_gap;
-3. L-BFGS-B can stop on a saddle (e.g. a row of spheres on a wall one sphere too long for the
-   period: zero y-gradient by symmetry), so the spheres still overlapping are kicked by up to
-   0.2 a_min and the energy relaxed again (up to 5 times, while each kick halves the energy or
-   the overlaps involve at most max(4, n/8) spheres);
+   distance d_ij = a_i + a_j + min_gap + margin and r_ij the minimum-image distance, plus the
+   same quadratic penalty for leaving the strips, by nonlinear conjugate gradients. Below the
+   jamming fraction of the confined disks (~0.8) the minimum is E = 0: a configuration with
+   every gap >= min_gap;
+3. the minimiser can stop on a saddle (e.g. a row of spheres pressed on a wall, one sphere too
+   long for the period: zero y-gradient by symmetry), so the spheres still overlapping are
+   kicked by up to 0.2 a_min and the energy relaxed again (up to 5 times, while each kick halves
+   the energy or the overlaps involve at most max(4, n/8) spheres);
 4. if that still ends jammed (E > 0), retry from a fresh random start with a compression
    schedule: start dilute in a longer cell, relax, shrink x affinely towards the target L in
    steps of at most 0.05 in phi_area, relaxing (and kicking) after each step; a step that jams
@@ -48,12 +49,12 @@ from .geometry import SlitCell
 HEX_PACKING = math.pi / (2.0 * math.sqrt(3.0))
 
 _MARGIN = 1e-3  # extra pair gap [length, in units of the smallest radius] aimed for by the relaxation
-_WALL_MARGIN = 1e-9  # extra wall gap [length] in the relaxation bounds (round-off safety)
+_WALL_MARGIN = 1e-9  # extra wall gap [length] in the final clip (round-off safety)
 _ATTEMPTS = 4  # relaxation attempts (1 direct quench + compressions) before giving up
 _PHI_STEP = 0.05  # largest increase of phi_area per compression step [1]
 _SHAKES = 5  # kick-and-relax cycles after a relaxation that ended with overlaps
 _KICK = 0.2  # kick amplitude [length, in units of the smallest radius]
-_MAXITER = 5000  # L-BFGS-B iterations per relaxation
+_MAXITER = 2000  # conjugate-gradient iterations per relaxation
 
 
 def random_monolayer(n, phi_area, height, period=None, *, radius=1.0, polydisperse=None,
@@ -278,9 +279,15 @@ def _min_pair_gap(xy, radii, L, search) -> float:
 
 
 def _relax(xy, radii, L, lo, hi, target):
-    """Minimise the soft overlap energy with contact gap ``target`` by L-BFGS-B (y bounded).
+    """Minimise the soft overlap energy (pairs with contact gap ``target``, walls as soft bounds
+    ``lo <= y <= hi``) by nonlinear conjugate gradients.
 
-    Returns the relaxed (n, 2) centres and the remaining energy [length^2]."""
+    Conjugate gradients need only vector operations: L-BFGS-B calls LAPACK on tiny matrices,
+    which a multithreaded BLAS on a loaded machine slows down ten- to a hundredfold. The soft
+    walls let spheres slide past one another along a wall (hard bounds stall on rows pressed
+    against it). Returns the (n, 2) centres, y clipped into [lo, hi] (a shift no larger than the
+    remaining wall overlap, ~gtol, far below the pair margin), and the remaining energy
+    [length^2]."""
     from scipy.optimize import minimize
 
     n = len(radii)
@@ -288,18 +295,17 @@ def _relax(xy, radii, L, lo, hi, target):
     def energy(v):
         i, j, d, r, g = _pairs(v.reshape(2, n).T, radii, L, target)
         grad = np.zeros((2, n))
-        if len(i) == 0:
-            return 0.0, grad.ravel()
         h = target - g  # overlap of the contact distance, > 0
         f = (h / np.maximum(r, 1e-12))[:, None] * d  # -dE/dx_j
         np.add.at(grad.T, i, f)
         np.add.at(grad.T, j, -f)
-        return 0.5 * float(h @ h), grad.ravel()
+        below = np.maximum(lo - v[n:], 0.0)
+        above = np.maximum(v[n:] - hi, 0.0)
+        grad[1] += above - below
+        return 0.5 * float(h @ h + below @ below + above @ above), grad.ravel()
 
-    bounds = [(None, None)] * n + list(zip(lo, hi))
-    v0 = np.concatenate([xy[:, 0], np.clip(xy[:, 1], lo, hi)])
-    res = minimize(energy, v0, jac=True, method="L-BFGS-B", bounds=bounds,
-                   options={"maxiter": _MAXITER, "maxfun": 2 * _MAXITER, "ftol": 1e-16, "gtol": 1e-12})
+    v0 = np.concatenate([xy[:, 0], xy[:, 1]])
+    res = minimize(energy, v0, jac=True, method="CG", options={"maxiter": _MAXITER, "gtol": 1e-10})
     v = res.x.reshape(2, n).T.copy()
     v[:, 1] = np.clip(v[:, 1], lo, hi)
     return v, float(res.fun)
@@ -314,10 +320,10 @@ def _overlapping(xy, radii, L, target):
 def _relax_and_shake(xy, rng, radii, L, lo, hi, target):
     """`_relax`, then (up to _SHAKES times) kick the spheres still overlapping and relax again.
 
-    The kicks free the saddle points where L-BFGS-B stops, e.g. a row of spheres on a wall that
-    is one sphere too long for the period (zero y-gradient by symmetry). Kicking stops when a
-    kick neither halves the energy nor leaves only a few spheres overlapping (a jammed packing). Returns the centres and whether they are
-    free of overlaps."""
+    The kicks free the saddle points where the minimiser stops, e.g. a row of spheres on a wall
+    that is one sphere too long for the period (zero y-gradient by symmetry). Kicking stops when
+    a kick neither halves the energy nor leaves only a few spheres overlapping (a jammed
+    packing). Returns the centres and whether they are free of overlaps."""
     xy, e = _relax(xy, radii, L, lo, hi, target)
     for _ in range(_SHAKES):
         idx = _overlapping(xy, radii, L, target)
@@ -361,7 +367,8 @@ def _compress(rng, radii, L, lo, hi, target, phi):
 
 
 def _hard_disk_mc(rng, xy, radii, L, H, min_gap, wall_gap, sweeps):
-    """Hard-disk Metropolis sweeps keeping every gap > min_gap (>= when positive) and the wall gaps."""
+    """Hard-disk Metropolis sweeps: a move is accepted when every pair gap of the moved sphere
+    stays > min_gap and its wall gaps >= wall_gap; the step adapts to 30-50 % acceptance."""
     n = len(radii)
     x = xy[:, 0].copy()
     y = xy[:, 1].copy()

@@ -15,8 +15,9 @@ class SceneError(WallsdError, ValueError):
     """A scene (TOML file or dict) is malformed, contradictory or physically impossible."""
 
 
-class OverlapError(WallsdError, ValueError):
-    """Two spheres overlap or touch (gap <= 0), or a sphere touches or crosses a wall."""
+class OverlapError(SceneError):
+    """Two spheres overlap or touch (gap <= 0), or a sphere touches or crosses a wall (a
+    configuration that is physically impossible: a SceneError when it comes from the input)."""
 
 
 class MeshError(WallsdError, ValueError):

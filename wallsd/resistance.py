@@ -217,11 +217,17 @@ def resistance_matrix(scene: Scene, plan: Plan | None = None, far: FarFieldCache
     symmetric. ``far`` reuses the far-field inverse (multiple time stepping)."""
     plan = plan or make_plan(scene, route="resistance")
     if far is None:
-        R = spd_inverse(far_field_matrix(scene, plan.dofs), "the far-field grand mobility")
+        M = far_field_matrix(scene, plan.dofs)
+        R = spd_inverse(M, "the far-field grand mobility")
     else:
+        M = far.matrix(scene, plan.dofs)
         R = far.inverse(scene, plan.dofs).copy()
     if scene.lubrication is not None:
         R += _lubrication(scene, plan.dofs)
+        if scene.walls is not None and scene.lubrication.walls:
+            from .wall_lubrication import wall_correction
+
+            R += wall_correction(scene, plan.dofs, M)
     return R
 
 

@@ -55,7 +55,7 @@ from typing import Any
 
 import numpy as np
 
-from .errors import SceneError
+from .errors import OverlapError, SceneError
 
 __all__ = [
     "Spheres",
@@ -536,7 +536,8 @@ class Scene:
                                  "moving walls (Couette); remove [flow]")
             from .geometry import SlitCell
 
-            SlitCell(self.walls.height, self.walls.period).check_spheres(self.spheres.positions, self.spheres.radii)
+            SlitCell(self.walls.height, self.walls.period).check_spheres(self.spheres.positions, self.spheres.radii,
+                                                                         error=OverlapError)
             x = self.spheres.positions[:, 0]
             if (x < 0).any() or (x >= self.walls.period).any():
                 i = int(np.nonzero((x < 0) | (x >= self.walls.period))[0][0])

@@ -293,13 +293,15 @@ def gcb_functions(eps) -> dict:
     Returns
     -------
     dict of ndarray (shape of eps)
-        keys ``lambda_B, XC_pl, Ft, Tt, Fr, Tr, Fs, Ts``.
+        keys ``lambda_B, XC_pl, Ft, Tt, Fr, Tr, Fs, Ts``, from the KK functions by
+        ``lambda_B = XA, XC_pl = XC, F*_t = -YA, T*_t = -YB/2, F*_r = -(2/3) YB, T*_r = -YC,
+        F*_s = YA - (2/3)(a/h)(YG - YB/2), T*_s = (h/a) YB + YC + 2 YH``.
     """
     e = _check_gaps(eps, "spherewall.gcb_functions")
     f = resistance_scalars(e)
     XA, YA, YB, XC, YC, YG, YH = (f[..., FUNCTION_NAMES.index(n)] for n in EXACT)
     h = 1.0 + e
-    return {
+    out = {
         "lambda_B": XA,
         "XC_pl": XC,
         "Ft": -YA,
@@ -309,4 +311,5 @@ def gcb_functions(eps) -> dict:
         "Fs": YA - (2.0 / 3.0) * (YG - 0.5 * YB) / h,
         "Ts": h * YB + YC + 2.0 * YH,
     }
+    return {k: np.asarray(v, dtype=np.float64) for k, v in out.items()}
 

@@ -99,18 +99,34 @@ def approximate_taper(eps):
     return np.where(eps < 1.0, (1.0 - np.minimum(eps, 1.0)) ** 2, 0.0)
 
 
-def correction_scalars(eps, d) -> np.ndarray:
-    """``f_plane - f_ff`` (11,) at scaled gap ``eps`` for direction ``d`` (unit radius), the
-    approximate functions replaced by their tapered singular terms."""
-    from .spherewall import resistance_scalars
+def plane_scalars(eps: float) -> np.ndarray:
+    """The sphere-plane functions (11,) of `wallsd.spherewall` at scaled gap ``eps``; below the
+    tabulated range (gaps under 1e-6 a, reachable in a run whose integrator allows gaps down to
+    `wallsd.integrate.GAP_FLOOR`) from their near-contact expansion
+    ``a/eps + b ln(1/eps) + c0 + c1 eps ln(1/eps)``, whose error there is O(eps)."""
+    from .spherewall import GAP_RANGE, near_contact_expansion, resistance_scalars
 
-    f_ex = np.asarray(resistance_scalars(np.asarray([eps], float)))[0]
-    df = f_ex - far_field_scalars(eps, d)
+    if eps >= GAP_RANGE[0]:
+        return np.asarray(resistance_scalars(np.asarray([eps], float)))[0]
+    if not eps > 0:
+        raise OverlapError(f"particle-wall lubrication: scaled wall gap {eps:.3g} is not positive")
+    ex = near_contact_expansion()
+    L = np.log(1.0 / eps)
+    return np.array([a / eps + b * L + c0 + c1 * eps * L for (a, b, c0, c1) in (ex[n] for n in NAMES)])
+
+
+def plane_resistance_scalars(eps: float) -> np.ndarray:
+    """The 11 scalar functions (unit radius) used for a sphere at scaled gap ``eps`` from a
+    wall: the exact ones of `wallsd.spherewall` and, for the approximate ones (XG, XM, YM, ZM),
+    the far-field one-wall value (Blake) plus the near-contact singular terms tapered off by
+    `approximate_taper`."""
+    f = plane_scalars(float(eps))
+    ff = far_field_scalars(float(eps), np.array([0.0, -1.0, 0.0]))
     w = float(approximate_taper(eps))
     for name in APPROXIMATE:
         k = NAMES.index(name)
-        df[k] = w * f_ex[k]
-    return df
+        f[k] = ff[k] + w * f[k]
+    return f
 
 
 def _scale(a: float) -> np.ndarray:
@@ -118,14 +134,30 @@ def _scale(a: float) -> np.ndarray:
     return np.r_[np.full(3, np.sqrt(a)), np.full(8, a**1.5)]
 
 
-def lone_sphere_correction(a: float, eps: float, d) -> np.ndarray:
-    """The full local (11, 11) correction ``dR`` for one sphere of radius ``a`` at scaled gap
-    ``eps`` from a wall in direction ``d``."""
-    T = basis_tensors(d)
-    dR = np.tensordot(correction_scalars(eps, d), T, axes=1)
+def plane_resistance(a: float, eps: float, d) -> np.ndarray:
+    """Sphere-plane resistance (11, 11), full local layout, of a sphere of radius ``a`` at
+    scaled gap ``eps`` from a wall in direction ``d`` (internal signs: rows F, L, S on the
+    fluid, columns U - U_wall, Omega, -E_inf)."""
+    R = np.tensordot(plane_resistance_scalars(eps), basis_tensors(d), axes=1)
     D = _scale(a)
-    dR = D[:, None] * dR * D[None, :]
-    return 0.5 * (dR + dR.T)
+    R = D[:, None] * R * D[None, :]
+    return 0.5 * (R + R.T)
+
+
+def isolated_resistance(a: float) -> np.ndarray:
+    """The isolated-sphere resistance (11, 11): 6 pi a, 8 pi a^3, (20/3) pi a^3 on the diagonal."""
+    return np.diag(np.r_[np.full(3, 6 * np.pi * a), np.full(3, 8 * np.pi * a**3), np.full(5, 20 / 3 * np.pi * a**3)])
+
+
+def target_resistance(a: float, gaps, walls_in) -> np.ndarray:
+    """The near-wall self resistance (11, 11) a sphere is given: the exact one-wall resistance
+    of each wall within the cutoff, superposed, ``R0 + sum_w (R_w - R0)``."""
+    R0 = isolated_resistance(a)
+    R = R0.copy()
+    for w in walls_in:
+        d = np.array([0.0, -1.0, 0.0]) if w == 0 else np.array([0.0, 1.0, 0.0])
+        R += plane_resistance(a, float(gaps[w]), d) - R0
+    return R
 
 
 def near_wall_items(scene, cutoff: float):
@@ -146,21 +178,26 @@ def near_wall_items(scene, cutoff: float):
     return ii, ww, gaps[ii, ww]
 
 
-def wall_correction(scene, dofs: DofMap) -> np.ndarray:
-    """Dense (n, n) sum of the particle-wall corrections of a scene between walls, laid out by
-    ``dofs`` (only the diagonal sphere blocks are non-zero)."""
+def wall_correction(scene, dofs: DofMap, M: np.ndarray) -> np.ndarray:
+    """Dense (n, n) particle-wall corrections of a scene between walls, laid out by ``dofs``:
+    for each sphere within the cutoff of a wall, ``R_target - (M_ii)^-1`` in its diagonal block,
+    where ``M`` is the far-field (wall-corrected) grand mobility the resistance is built from and
+    ``M_ii`` its diagonal block: the patch model's own lone-sphere far field (module docstring)."""
     n = dofs.size
     R = np.zeros((n, n))
     ii, ww, eps = near_wall_items(scene, float(scene.lubrication.wall_cutoff))
     if len(ii) == 0:
         return R
     a = scene.spheres.radii
-    base = np.arange(6) if dofs.level == "FT" else np.arange(11)
+    x = scene.spheres.positions
+    H = float(scene.walls.height)
     sel = np.asarray(dofs.local)
     m = dofs.per_sphere
-    for i, w, e in zip(ii, ww, eps):
-        d = np.array([0.0, -1.0, 0.0]) if w == 0 else np.array([0.0, 1.0, 0.0])
-        dR = lone_sphere_correction(float(a[i]), float(e), d)
-        dR = dR[np.ix_(base, base)][np.ix_(np.searchsorted(base, sel), np.searchsorted(base, sel))]
-        R[i * m:(i + 1) * m, i * m:(i + 1) * m] += dR
-    return R
+    for i in np.unique(ii):
+        walls_in = ww[ii == i]
+        gaps = np.array([x[i, 1] - a[i], H - x[i, 1] - a[i]]) / a[i]
+        Rt = target_resistance(float(a[i]), gaps, walls_in)[np.ix_(sel, sel)]
+        blk = slice(i * m, (i + 1) * m)
+        Mi = M[blk, blk]
+        R[blk, blk] += Rt - np.linalg.inv(0.5 * (Mi + Mi.T))
+    return 0.5 * (R + R.T)

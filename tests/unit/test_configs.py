@@ -115,8 +115,8 @@ def test_infeasible_requests():
     with pytest.raises(SceneError, match="close packing"):  # below HEX only without the gap
         random_monolayer(49, HEX_PACKING - 1e-3, 19.6, min_gap=0.05)
     t0 = time.perf_counter()
-    with pytest.raises(SceneError, match="could not reach phi_area = 0.88"):
-        random_monolayer(49, 0.88, 19.6)
+    with pytest.raises(SceneError, match="could not reach phi_area = 0.86"):
+        random_monolayer(25, 0.86, 14.0)  # below HEX_PACKING, but far above jamming
     assert time.perf_counter() - t0 < 10.0
     with pytest.raises(SceneError, match="no room"):
         random_monolayer(10, 0.3, 2.01)

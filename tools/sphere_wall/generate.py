@@ -239,7 +239,17 @@ def near_basis(eps: np.ndarray, nterms: int) -> np.ndarray:
     return np.array(cols).T
 
 
-def fit_near(window=(1e-6, 1e-2), nterms=9, npts=80):
+#: eps ln(1/eps) coefficients expected near contact: the lambda -> infinity limits of
+#: 2 g3/(1 + lambda) of the two-sphere 11 forms (J&O 1984, Jeffrey 1992 via Townsend 2023, fs 2.4,
+#: 3.3: e.g. Y11A g3 = (2/375)(16 - 45l + 58l^2 - 45l^3 + 16l^4)(1+l)^-3 -> 64/375), and for XC
+#: Jeffery's -1/2 (fs 4.4)
+C1_LIMIT = {"XA": 1 / 21, "YA": 64 / 375, "YB": -43 / 125, "XC": -0.5, "YC": 66 / 125,
+            "YG": 221 / 250, "YH": 1 / 125}
+FIT_WINDOW = (1e-4, 3e-2)    # near-contact fit: window and number of terms (c0, c1, 9 more)
+FIT_TERMS = 11
+
+
+def fit_near(window=FIT_WINDOW, nterms=FIT_TERMS, npts=80):
     eps = np.geomspace(*window, npts)
     F = np.array([exact_vec(e) for e in eps])
     A = near_basis(eps, nterms)
@@ -472,14 +482,18 @@ def main(argv=None) -> int:
 
     log("near-contact expansion fit ...")
     near_c, near_res = fit_near()
-    alt, _ = fit_near(window=(1e-6, 3e-3), nterms=7)
+    alt, _ = fit_near(window=(1e-6, 1e-2), nterms=9)
     dc0 = np.abs(near_c[:, 0] - alt[:, 0])
+    dc1 = np.array([abs(near_c[i, 1] - C1_LIMIT[n]) for i, n in enumerate(EXACT)])
     for i, n in enumerate(EXACT):
-        log(f"  {n}: c0 = {near_c[i, 0]: .7f} (+-{dc0[i]:.0e}), c1 (eps L) = {near_c[i, 1]: .5f}, "
-            f"fit residual {near_res[i]:.1e}")
+        log(f"  {n}: c0 = {near_c[i, 0]: .9f} (+-{dc0[i]:.0e}), c1 (eps L) = {near_c[i, 1]: .8f} "
+            f"(two-sphere limit {C1_LIMIT[n]:.8f}), fit residual {near_res[i]:.1e}")
     notes.append("near-contact constants c0 (XA YA YB XC YC YG YH): "
-                 + " ".join(f"{c:.7f}" for c in near_c[:, 0])
-                 + f" (window change {dc0.max():.0e})")
+                 + " ".join(f"{c:.9f}" for c in near_c[:, 0])
+                 + f" (window change {dc0.max():.0e}); eps ln(1/eps) coefficients vs the lambda->inf "
+                 f"limits of the two-sphere g3: max abs {dc1.max():.0e}")
+    if dc1.max() > 1e-6 or dc0.max() > 1e-8:
+        raise SystemExit("near-contact expansion inconsistent")
 
     log("table ...")
     br, coefs, near, nodes = build_table()

@@ -1,0 +1,53 @@
+"""Example 03: the viscosity trace of a sheared monolayer between walls (Brady & Bossis 1988).
+
+Nondimensionalization: radius a = 1, viscosity mu = 1, relative wall speed dU = 1; time in
+a/dU; stresses in mu dU/H (eta_r = sigma_xy H/(mu dU)). The seed's classic cell: 49 spheres,
+areal fraction phi_A = 0.4, a/H = 0.051 (H = L = 19.6 a), set velocity, two-sphere and
+particle-wall lubrication. The relative viscosity from the wall force and from the stresslets is
+recorded at every step; the times when a lubrication-connected cluster spans the gap from wall
+to wall are marked (the bursts of the seed's figure). The full run (t = 1000) is long on a small
+machine (see the README for the measured time per step); ``smoke=True`` runs 9 spheres for a
+few steps (seconds).
+"""
+
+from pathlib import Path
+
+import numpy as np
+
+from wallsd.experiments import couette_cell, shear
+
+
+def main(smoke: bool = False, out_dir: str | Path = "examples_output") -> dict:
+    if smoke:
+        sc = couette_cell(9, 0.4, seed=2, duration=2.0, dt=0.5, patch_size=1.5, patch_growth=1.5)
+    else:
+        sc = couette_cell(49, 0.4, seed=1, duration=1000.0, dt=0.5, far_field_refresh=0.25)
+    res = shear(sc)
+    a = res.arrays()
+    s = res.summary(skip=0.0 if smoke else 50.0)
+    print(f"{sc.n_spheres} spheres, H = {sc.walls.height:.3g}: {len(a['time'])} frames in {res.wall_time:.3g} s; "
+          f"eta_r (wall) = {s['eta_wall'][0]:.4f} +- {s['eta_wall'][1]:.2g}; "
+          f"spanning {100 * s['spanning_fraction']:.0f} % of the time")
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    try:
+        from wallsd.render import _figure
+
+        fig = _figure((7.0, 3.6))
+        ax = fig.add_subplot()
+        ax.plot(a["time"], a["eta_wall"], lw=0.8, label="wall force")
+        ax.plot(a["time"], a["eta_stresslet"], "--", lw=0.8, label="stresslets")
+        span = a["spanning"].astype(bool)
+        if span.any():
+            ax.plot(a["time"][span], a["eta_wall"][span], "r.", ms=3, label="cluster spans the gap")
+        ax.set_xlabel("t dU / a")
+        ax.set_ylabel("eta_r")
+        ax.legend()
+        fig.savefig(out / "03_viscosity_trace.png", dpi=120)
+    except Exception as exc:  # matplotlib missing: the numbers are still returned
+        print(f"(no plot: {exc})")
+    return {"eta_wall": a["eta_wall"], "eta_stresslet": a["eta_stresslet"], "summary": s, "time": a["time"]}
+
+
+if __name__ == "__main__":
+    main()

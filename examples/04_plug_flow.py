@@ -1,0 +1,44 @@
+"""Example 04: plug flow of a concentrated monolayer (Brady & Bossis 1988).
+
+Nondimensionalization: a = 1, mu = 1, top-wall speed dU = 1 (bottom at rest), time in a/dU.
+25 spheres at phi_A = 0.6 in a cell with L = H: lubrication locks the middle of the
+suspension into a plug that moves at about dU/2, with sheared layers next to the walls. The
+particle velocity profile across the gap is accumulated over the run and compared with the
+linear Couette profile. ``smoke=True``: a few steps (about a minute).
+"""
+
+from pathlib import Path
+
+import numpy as np
+
+from wallsd.experiments import couette_cell, shear
+from wallsd.observables import velocity_profile
+
+
+def main(smoke: bool = False, out_dir: str | Path = "examples_output") -> dict:
+    sc = couette_cell(25, 0.6, seed=3, duration=1.0 if smoke else 100.0, dt=0.25,
+                      repulsion=(1.0, 227.0), patch_size=1.5 if smoke else 1.0,
+                      far_field_refresh=0.0 if smoke else 0.25)
+    res = shear(sc)
+    a = res.arrays()
+    H = float(sc.walls.height)
+    y = a["positions"][:, :, 1].ravel()
+    u = a["velocities"][:, :, 0].ravel()
+    prof = velocity_profile(y, u, H, 8)
+    mid = np.abs(prof.centres - H / 2) < H / 4
+    print(f"phi_A = 0.6, H = {H:.3g}: middle of the gap moves at {np.nanmean(prof.mean[mid]):.3f} dU "
+          f"(Couette would span {0.25:.2f}..{0.75:.2f}); {res.wall_time:.3g} s")
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    try:
+        from wallsd.render import plot_profile
+
+        plot_profile(prof.centres, prof.mean, out / "04_plug_flow_profile.png", height=H, xlabel="u_x / dU",
+                     reference=lambda yy: yy / H, labels="particles")
+    except Exception as exc:
+        print(f"(no plot: {exc})")
+    return {"centres": prof.centres, "mean": prof.mean, "height": H, "eta_wall": a["eta_wall"]}
+
+
+if __name__ == "__main__":
+    main()
