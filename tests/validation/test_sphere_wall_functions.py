@@ -431,6 +431,28 @@ def test_singular_terms_are_lambda_infinity_limits_of_two_sphere_forms():
         assert abs(g1 * xi_fac - a) < 1e-6 and abs(g2 - b) < 1e-6, (name, g1 * xi_fac, g2, a, b)
 
 
+def test_eps_log_eps_terms_are_lambda_infinity_limits_of_two_sphere_forms():
+    """The fitted eps ln(1/eps) coefficients c1 of near_contact_expansion equal the lambda ->
+    infinity limits of 2 g3/(1+lam) of the two-sphere 11 forms ([JO84] 3.19, 4.15, 5.5, 6.9, 7.9
+    and [J92] 27b, 35b as corrected by Townsend 2023, fs 2.4 and 3.3; xi = 2 eps/(1+lam)):
+    1/21, 64/375, -43/125, -1/2, 66/125, 221/250, 1/125 -- an independent check of the O(eps ln eps)
+    behaviour of all seven exact functions, including YG and YH (measured agreement <= 7e-9)."""
+    l = 1e7
+    c3, c2, c1_ = (1 + l) ** -3, (1 + l) ** -2, (1 + l) ** -1
+    g3 = {
+        "XA": (1 + 18 * l - 29 * l**2 + 18 * l**3 + l**4) * c3 / 42,
+        "YA": 2 / 375 * (16 - 45 * l + 58 * l**2 - 45 * l**3 + 16 * l**4) * c3,
+        "YB": -(32 - 33 * l + 83 * l**2 + 43 * l**3) * c2 / 250,
+        "XC": -(l**2) * c1_ / 4,
+        "YC": (8 + 6 * l + 33 * l**2) * c1_ / 125,
+        "YG": (32 - 179 * l + 532 * l**2 - 356 * l**3 + 221 * l**4) * c3 / 500,
+        "YH": (16 - 61 * l + 180 * l**2 + 2 * l**3) * c2 / 500,
+    }
+    ex = near_contact_expansion()
+    for name, g in g3.items():
+        assert abs(2 * g / (1 + l) - ex[name][3]) < 1e-6, (name, 2 * g / (1 + l), ex[name][3])
+
+
 def test_signs_and_magnitudes_against_two_sphere_lambda_10():
     """Conventions: at small gaps every function has the sign of the two-sphere "11" function at
     lam = 10 (the largest tabulated ratio; xi = 2 eps/11) and a log slope between 0.6 and 1.6

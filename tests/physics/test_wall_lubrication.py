@@ -1,0 +1,144 @@
+"""Particle-wall lubrication (wallsd/wall_lubrication.py) and the stiff cases.
+
+References:
+* Goldman, Cox & Brenner 1967 (GCB) I and II: a force- and torque-free sphere in a shear flow
+  u = gamma y e_x next to a plane wall; combining their Tables (translation, rotation, fixed
+  sphere in shear; the fixed-sphere functions F*_s, T*_s as rederived in the project's formula
+  notes) gives at h/a = 1.5431: U/(gamma h) = 0.92187, a Omega_y/gamma = 0.46186 (paper axes;
+  wallsd's Omega_z is minus that), and at h/a = 10.0677: U/(gamma h) = 0.999696 (far field
+  1 - (5/16)(a/h)^3 = 0.999694).
+* the table of `wallsd.spherewall` itself is checked against Brenner's, Jeffery's, O'Neill's
+  and GCB's solutions in tests/validation/test_sphere_wall_functions.py; here the question is
+  whether the engine reproduces it for a lone sphere.
+"""
+
+import numpy as np
+import pytest
+
+import wallsd
+from wallsd.errors import OverlapError
+from wallsd.wall_lubrication import NAMES, basis_tensors, plane_resistance, plane_scalars
+
+
+def _scene(positions, H, L, radii=1.0, top=(0.0, 0.0, 0.0), symmetry="none", **extra):
+    d = {
+        "spheres": {"positions": positions, ("radius" if np.isscalar(radii) else "radii"): radii},
+        "walls": {"height": H, "period": L, "top_velocity": list(top), "patch_size": 1.0, "patch_growth": 1.4},
+        "lubrication": {"cutoff": 2.0},
+        "numerics": {"symmetry": symmetry},
+    }
+    d.update(extra)
+    return wallsd.Scene.from_dict(d)
+
+
+@pytest.mark.parametrize("eps", [1e-8, 1e-6, 1e-3, 0.05, 0.5, 1.5])
+def test_lone_sphere_near_a_wall_is_the_exact_sphere_plane_resistance(eps):
+    H, L = 20.0, 16.0
+    sc = _scene([[5.0, 1.0 + eps, 0.0]], H, L)
+    R = wallsd.grand_resistance(sc).matrix
+    e = sc.spheres.positions[0, 1] - 1.0
+    f = plane_scalars(e)
+    Rex = np.tensordot(f, basis_tensors([0.0, -1.0, 0.0]), axes=1)
+    exact = [NAMES.index(n) for n in ("XA", "YA", "YB", "XC", "YC", "YG", "YH")]
+    # every entry carried by an exact function: (1,1) XA, (0,0),(2,2) YA, (5,0) YB, (4,4) XC,
+    # (3,3),(5,5) YC, (7,0) YG (stresslet xy from U_x), (7,5) YH
+    for c in [(1, 1), (0, 0), (2, 2), (5, 0), (3, 2), (4, 4), (3, 3), (5, 5), (7, 0), (7, 5)]:
+        assert R[c] == pytest.approx(Rex[c], rel=1e-9, abs=1e-12 * abs(Rex[1, 1])), c
+    assert len(exact) == 7
+    assert np.abs(R - R.T).max() <= 1e-12 * np.abs(R).max()
+    assert np.linalg.eigvalsh(R).min() > 0
+
+
+def test_top_wall_mirrors_bottom_wall():
+    H, L, eps = 12.0, 14.0, 1e-3
+    Rb = wallsd.grand_resistance(_scene([[5.0, 1 + eps, 0.0]], H, L)).matrix
+    Rt = wallsd.grand_resistance(_scene([[5.0, H - 1 - eps, 0.0]], H, L)).matrix
+    # rotation by pi about z: x -> -x, y -> -y (U_x, U_y, Omega_x, Omega_y flip; E_xz, E_yz flip)
+    s = np.array([-1, -1, 1, -1, -1, 1, 1, 1, 1, -1, -1.0])
+    assert np.abs(s[:, None] * Rb * s[None, :] - Rt).max() <= 1e-6 * np.abs(Rb).max()
+
+
+@pytest.mark.parametrize("h, U_ref, Om_ref, tol", [(1.5431, 0.92187, 0.46186, 2e-4), (10.0677, 0.999696, None, 2e-3)])
+def test_free_sphere_in_shear_near_one_wall_matches_gcb(h, U_ref, Om_ref, tol):
+    # wide channel, H/a = 40: the top wall is 38 a or more away
+    H, L = 40.0, 20.0
+    sc = _scene([[L / 2, h, 0.0]], H, L, top=(H, 0.0, 0.0), symmetry="auto")  # gamma = 1
+    sol = wallsd.solve(sc)
+    U = sol.velocities[0, 0]
+    assert U / h == pytest.approx(U_ref, rel=tol)
+    if Om_ref is not None:
+        assert -sol.angular_velocities[0, 2] == pytest.approx(Om_ref, rel=5e-3)
+    assert sol.diagnostics["residual"] <= 1e-10
+
+
+def test_free_sphere_at_mid_channel_moves_with_the_fluid():
+    H, L = 20.0, 16.0
+    sc = _scene([[5.0, H / 2, 0.0]], H, L, top=(1.0, 0.0, 0.0), symmetry="auto")
+    sol = wallsd.solve(sc)
+    assert sol.velocities[0, 0] == pytest.approx(0.5, abs=1e-8)
+    assert sol.angular_velocities[0, 2] == pytest.approx(-0.5 / H, rel=1e-3)  # ~ the fluid's rotation
+
+
+def _check_stiff(sc):
+    R = wallsd.grand_resistance(sc).matrix
+    assert np.all(np.isfinite(R))
+    assert np.abs(R - R.T).max() <= 1e-12 * np.abs(R).max()
+    np.linalg.cholesky(R)  # SPD
+    sol = wallsd.solve(sc)
+    for a in (sol.velocities, sol.angular_velocities, sol.stresslets, sol.wall_forces[:, [0, 2]]):
+        assert np.all(np.isfinite(a))
+    assert sol.diagnostics["residual"] <= 1e-10
+    assert 0 < sol.diagnostics["rcond"] <= 1
+    return sol
+
+
+def test_stiff_sphere_nearly_touching_both_walls():
+    H = 2.0 + 1e-4
+    sol = _check_stiff(_scene([[3.0, H / 2, 0.0]], H, 8.0, top=(1.0, 0.0, 0.0), symmetry="auto"))
+    # squeezed between two walls moving at 0 and 1, the free sphere takes (nearly) their mean
+    assert sol.velocities[0, 0] == pytest.approx(0.5, abs=1e-6)
+
+
+def test_stiff_chain_spanning_wall_to_wall():
+    # five spheres in a column from wall to wall, gaps 1e-6 a between them and at the walls
+    g = 1e-6
+    H = 10.0 + 6 * g
+    ys = [1.0 + g + k * (2.0 + g) for k in range(5)]
+    sol = _check_stiff(_scene([[4.0, y, 0.0] for y in ys], H, 12.0, top=(1.0, 0.0, 0.0), symmetry="auto"))
+    # tangential lubrication is only logarithmic, so the column shears (it does not lock), and
+    # the point symmetry of the Couette cell about its centre holds: u_k + u_(4-k) = dU
+    u = sol.velocities[:, 0]
+    assert np.abs(u + u[::-1] - 1.0).max() < 1e-6
+    assert np.all(np.diff(u) > 0)
+
+
+def test_stiff_polydisperse_pair_at_a_wall():
+    sol = _check_stiff(_scene([[4.0, 1.0 + 1e-6, 0.0], [4.0 + 1.0 + 0.4 + 1e-6, 0.4 + 1e-5, 0.0]], 8.0, 12.0,
+                              radii=[1.0, 0.4], top=(1.0, 0.0, 0.0)))
+    assert np.all(np.isfinite(sol.velocities))
+
+
+def test_stiff_dense_monolayer():
+    from wallsd.configs import random_monolayer
+
+    pos, radii, L = random_monolayer(25, 0.7, 12.0, min_gap=1e-4, wall_gap=1e-4, seed=5)
+    sc = wallsd.Scene.from_dict({
+        "spheres": {"positions": pos.tolist(), "radii": radii.tolist()},
+        "walls": {"height": 12.0, "period": L, "top_velocity": [1.0, 0.0, 0.0], "patch_size": 1.0,
+                  "patch_growth": 1.4},
+        "lubrication": {"cutoff": 2.0},
+    })
+    _check_stiff(sc)
+
+
+def test_contact_with_a_wall_is_an_overlap_error():
+    with pytest.raises(OverlapError, match="bottom"):
+        _scene([[3.0, 1.0, 0.0]], 10.0, 10.0)
+    with pytest.raises(OverlapError, match="top"):
+        _scene([[3.0, 9.5, 0.0]], 10.0, 10.0)
+
+
+def test_plane_resistance_positive_definite_at_every_gap():
+    for eps in np.geomspace(1e-9, 10.0, 60):
+        R = plane_resistance(1.0, float(eps), np.array([0.0, -1.0, 0.0]))
+        assert np.linalg.eigvalsh(R).min() > 0, eps
