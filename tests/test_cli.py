@@ -127,3 +127,18 @@ def test_resume_with_other_output_spelling(tmp_path, monkeypatch):
     assert main(["run", "s.toml", "-q", "--resume", "--output", str(tmp_path / "pair.h5")]) == 0
     with h5py.File("pair.h5") as f:
         assert f["frames/step"][...].tolist() == list(range(11))
+
+
+@pytest.mark.parametrize("extra", ["[numerics]\nfar_field_refresh = 0.05\n", "[numerics]\nfar_field_refresh = 0.05\n"
+                                   "[lubrication]\ncutoff = 2.0\n"])
+def test_resume_is_exact_with_multiple_time_stepping(tmp_path, monkeypatch, extra):
+    # the adaptive step and the far-field reference configuration are part of the checkpoint
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "s.toml").write_text(SCENE + extra)
+    assert main(["run", "s.toml", "-q", "--output", "full.h5"]) == 0
+    assert main(["run", "s.toml", "-q", "--steps", "5"]) == 0
+    assert main(["run", "s.toml", "-q", "--resume"]) == 0
+    with h5py.File("full.h5") as a, h5py.File("pair.h5") as b:
+        assert np.array_equal(a["frames/time"][...], b["frames/time"][...])
+        assert np.array_equal(a["frames/positions"][...], b["frames/positions"][...])
+        assert "far_ref" in b["checkpoint"]

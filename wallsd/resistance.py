@@ -197,10 +197,12 @@ class FarFieldCache:
         return self._M
 
     def inverse(self, scene: Scene, dofs: DofMap) -> np.ndarray:
-        """Its inverse (SPD), computed once per build."""
-        M = self.matrix(scene, dofs)
+        """Its inverse (SPD), computed once per build; for the matrix last returned by `matrix`
+        (call that first for the same configuration)."""
+        if self._M is None:
+            self.matrix(scene, dofs)
         if self._Minv is None:
-            self._Minv = spd_inverse(M, "the far-field grand mobility")
+            self._Minv = spd_inverse(self._M, "the far-field grand mobility")
         return self._Minv
 
 

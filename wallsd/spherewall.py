@@ -34,7 +34,7 @@ Exact and approximate functions
 -------------------------------
 * **Exact** (`EXACT` = XA YA YB XC YC YG YH): tabulated from the exact bipolar-coordinate
   solutions; measured accuracy better than 1e-11 relative everywhere in `GAP_RANGE`
-  (interpolation error ~1e-12; tools/sphere_wall/README.md).
+  (exact solutions ~3e-13, interpolation <= 2e-12; tools/sphere_wall/README.md).
 * **Approximate** (`APPROXIMATE` = XG XM YM ZM): no exact sphere-plane solution is available
   for the stresslet of a sphere translating normal to the wall nor for a sphere held fixed in a
   strain near it.  These entries are **only the leading near-contact singular terms** (the
@@ -232,8 +232,8 @@ def resistance_scalars(eps) -> np.ndarray:
     -----
     Piecewise Chebyshev interpolation (11 panels, degree 16, in ln eps) of the smooth remainders
     left after removing the near-contact singular terms (eps <= 1) or the far-field decay
-    (eps >= 1); see tools/sphere_wall/README.md.  Cost ~0.1-0.2 microseconds per gap for
-    arrays of ~1000 gaps (plus ~30 microseconds per call).
+    (eps >= 1), evaluated by a numba kernel; see tools/sphere_wall/README.md.  Cost ~0.12 ms
+    for 1000 gaps, ~4 microseconds for one (first call: table load and numba cache, ~0.5 s).
     """
     e = _check_gaps(eps, "spherewall.resistance_scalars")
     shape = e.shape

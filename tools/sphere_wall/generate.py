@@ -113,7 +113,7 @@ def exact_mp(eps: float, factor: float = 30.0, dps: int = DPS) -> dict:
     al = alpha_of(eps)
     N = bm.n_terms(al, factor)
     with mp.workdps(dps):
-        a = mp.mpf(al)
+        a = 2 * mp.asinh(mp.sqrt(mp.mpf(eps) / 2))      # consistent with h = 1 + eps below
         g = {"lamB": bm.brenner_lambda(a, N, dps), "XCpl": bm.jeffery_xc(a, None, dps)}
         for kind in "trs":
             g.update(bm.oneill_family(a, kind, N, dps))
