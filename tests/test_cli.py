@@ -1,5 +1,7 @@
 """The command line: default run, outputs, exact resume, clear errors."""
 
+import json
+
 import h5py
 import numpy as np
 import pytest
@@ -29,13 +31,18 @@ def test_default_run(tmp_path, monkeypatch, capsys):
     err = capsys.readouterr().err
     assert "plan:" in err and "step 2/2" in err and "patch walls" in err
     with h5py.File(tmp_path / "wallsd_default.h5") as f:
-        assert f["frames/positions"].shape == (3, 25, 3)
+        assert f["frames/positions"].shape == (3, 49, 3)
+        assert np.all(np.isfinite(f["frames/eta_wall"][...])) and f["frames/eta_wall"][0] > 1
         assert "scene" in f.attrs and "plan" in f.attrs and "git_commit" in f.attrs
         assert np.all(np.isfinite(f["frames/stresslets"][...]))
         assert f["frames/wall_velocities"][0, 1, 0] == 1.0 and f["frames/wall_forces"][0, 1, 0] > 0
-        # frames follow the sphere velocities (explicit Euler)
+        # frames follow the sphere velocities (Heun: the trapezoid of the end-point velocities, up to
+        # the difference between the predictor's and the corrected end point, within the tolerance)
         p, u, t = f["frames/positions"][...], f["frames/velocities"][...], f["frames/time"][...]
-        assert np.allclose(p[1], p[0] + (t[1] - t[0]) * u[0])
+        d = p[1] - p[0] - 0.5 * (t[1] - t[0]) * (u[0] + u[1])
+        L = json.loads(f.attrs["scene"])["walls"]["period"]
+        d[:, 0] -= L * np.round(d[:, 0] / L)
+        assert np.abs(d).max() < 1e-3 and t[1] > 0
 
 
 def test_resume_is_exact(tmp_path, monkeypatch):

@@ -36,7 +36,7 @@ def _cmd_run(args) -> int:
     scene = _scene(args.scene)
     run = scene.run
     if args.steps is not None:
-        run = dataclasses.replace(run, steps=args.steps)
+        run = dataclasses.replace(run, steps=args.steps, duration=None)
     if args.output is not None:
         run = dataclasses.replace(run, output=args.output)
     scene = scene.replace(run=run)
@@ -50,6 +50,7 @@ def _cmd_run(args) -> int:
         for d in (stored, mine):  # what may differ between the run and its resumption
             d.pop("name", None)
             d.get("run", {}).pop("steps", None)
+            d.get("run", {}).pop("duration", None)
             d.get("run", {}).pop("output", None)
         if stored != mine:
             raise SceneError(
@@ -68,7 +69,7 @@ def _cmd_run(args) -> int:
         print(sim.plan, file=sys.stderr)
     writers = [H5Writer(out, scene, sim.plan, every=run.output_every, resume=state is not None)]
     if not args.quiet:
-        writers.append(ProgressWriter(run.steps))
+        writers.append(ProgressWriter(run.steps, duration=run.duration))
     sim.writers = writers
     t0 = time.perf_counter()
     final = sim.run()
@@ -78,7 +79,35 @@ def _cmd_run(args) -> int:
             f"{time.perf_counter() - t0:.3g} s; results in {out}",
             file=sys.stderr,
         )
+        tim = sim.stats.get("timings", {})
+        if tim:
+            split = ", ".join(f"{k} {v:.3g} s" for k, v in tim.items() if k != "total")
+            print(f"wallsd: time split: {split}; {sim.stats['solves']} solves, "
+                  f"{sim.stats.get('far_field_builds', 0)} far-field builds, "
+                  f"{sim.stats.get('rejected_error', 0)} + {sim.stats.get('rejected_overlap', 0)} rejected steps "
+                  "(error, overlap)", file=sys.stderr)
+    if scene.walls is not None:
+        _print_viscosity(out)
     return 0
+
+
+def _print_viscosity(path) -> None:
+    """The run's mean relative viscosity (wall route) with its block-averaged error bar."""
+    import h5py
+    import numpy as np
+
+    from .observables import block_average
+
+    with h5py.File(path, "r") as f:
+        g = f["frames"]
+        if "eta_wall" not in g or g["eta_wall"].shape[0] < 2:
+            return
+        eta = np.array(g["eta_wall"])
+        t = np.array(g["time"])
+    b = block_average(eta)
+    note = "" if b.converged else " (error bar not converged: run longer)"
+    print(f"mean relative viscosity eta_r = {b.mean:.4f} +- {b.stderr:.2g} (wall force, {len(eta)} frames, "
+          f"t = {t[0]:.4g} .. {t[-1]:.4g}){note}")
 
 
 def _cmd_plan(args) -> int:

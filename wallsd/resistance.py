@@ -21,6 +21,7 @@ Public sign conventions (see ARCHITECTURE.md):
 
 from __future__ import annotations
 
+import time as _time
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -151,6 +152,27 @@ def far_field_matrix(scene: Scene, dofs: DofMap) -> np.ndarray:
     return wall_corrected_mobility(s.positions, s.radii, dofs, walls_for_scene(scene.walls))
 
 
+#: Wall-clock seconds spent per phase since the last `reset_timings` (for the run diagnostics):
+#: far_field (M-infinity or the wall-corrected mobility), inverse (M^-1), lubrication
+#: (two-sphere), wall_lubrication, solve (partitioned Cholesky).
+TIMINGS: dict = {}
+
+
+def reset_timings() -> None:
+    TIMINGS.clear()
+
+
+class _timed:
+    def __init__(self, key):
+        self.key = key
+
+    def __enter__(self):
+        self.t0 = _time.perf_counter()
+
+    def __exit__(self, *exc):
+        TIMINGS[self.key] = TIMINGS.get(self.key, 0.0) + _time.perf_counter() - self.t0
+
+
 class FarFieldCache:
     """Multiple time stepping: reuse the far-field grand mobility between nearby configurations.
 
@@ -189,7 +211,8 @@ class FarFieldCache:
         """The far-field grand mobility (possibly from an earlier, nearby configuration)."""
         self.calls += 1
         if self._stale(scene, dofs):
-            self._M = far_field_matrix(scene, dofs)
+            with _timed("far_field"):
+                self._M = far_field_matrix(scene, dofs)
             self._Minv = None
             self._ref = np.array(scene.spheres.positions)
             self._key = (dofs.level, dofs.symmetry, self._ref.shape)
@@ -202,7 +225,8 @@ class FarFieldCache:
         if self._M is None:
             self.matrix(scene, dofs)
         if self._Minv is None:
-            self._Minv = spd_inverse(self._M, "the far-field grand mobility")
+            with _timed("inverse"):
+                self._Minv = spd_inverse(self._M, "the far-field grand mobility")
         return self._Minv
 
 
@@ -219,17 +243,21 @@ def resistance_matrix(scene: Scene, plan: Plan | None = None, far: FarFieldCache
     symmetric. ``far`` reuses the far-field inverse (multiple time stepping)."""
     plan = plan or make_plan(scene, route="resistance")
     if far is None:
-        M = far_field_matrix(scene, plan.dofs)
-        R = spd_inverse(M, "the far-field grand mobility")
+        with _timed("far_field"):
+            M = far_field_matrix(scene, plan.dofs)
+        with _timed("inverse"):
+            R = spd_inverse(M, "the far-field grand mobility")
     else:
         M = far.matrix(scene, plan.dofs)
         R = far.inverse(scene, plan.dofs).copy()
     if scene.lubrication is not None:
-        R += _lubrication(scene, plan.dofs)
+        with _timed("lubrication"):
+            R += _lubrication(scene, plan.dofs)
         if scene.walls is not None and scene.lubrication.walls:
             from .wall_lubrication import wall_correction
 
-            R += wall_correction(scene, plan.dofs, M)
+            with _timed("wall_lubrication"):
+                R += wall_correction(scene, plan.dofs, M)
     return R
 
 
@@ -293,10 +321,11 @@ def _core(scene: Scene, plan: Plan, A: np.ndarray, ambient):
     ft = dofs.mask([0, 1, 2, 3, 4, 5])
     free_g = np.repeat(free, dofs.per_sphere)
     known_V = ~(ft & free_g)  # V known on fixed FT entries and on all strain entries
-    if plan.route == "mobility":
-        P, V, diag = partitioned_solve(A, ~known_V, P, V, "the grand mobility block")
-    else:
-        V, P, diag = partitioned_solve(A, known_V, V, P, "the grand resistance block")
+    with _timed("solve"):
+        if plan.route == "mobility":
+            P, V, diag = partitioned_solve(A, ~known_V, P, V, "the grand mobility block")
+        else:
+            V, P, diag = partitioned_solve(A, known_V, V, P, "the grand resistance block")
     dU, dOm, _ = dofs.unpack(V)
     F, L, Sc = dofs.unpack(P)
     U = dU + u_inf
@@ -363,7 +392,11 @@ def solve(scene: Scene, *, route: str | None = None, far: FarFieldCache | None =
     """
     plan = make_plan(scene, route=route)
     if plan.route == "mobility":
-        A = far_field_matrix(scene, plan.dofs) if far is None else far.matrix(scene, plan.dofs)
+        if far is None:
+            with _timed("far_field"):
+                A = far_field_matrix(scene, plan.dofs)
+        else:
+            A = far.matrix(scene, plan.dofs)
     else:
         A = resistance_matrix(scene, plan, far)
     if scene.walls is None:

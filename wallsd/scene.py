@@ -781,37 +781,20 @@ def load_scene(path: str | Path) -> Scene:
 
 
 def default_scene() -> Scene:
-    """The built-in scene run by ``wallsd run`` with no arguments: a Couette monolayer.
+    """The built-in scene run by ``wallsd run`` with no arguments: the seed's classic Couette
+    cell (Brady & Bossis 1988, after Durlofsky & Brady 1989).
 
-    25 unit spheres (centres at z = 0) at areal fraction phi_A = 0.4 in a square cell
-    H = L = 14.0 a (Durlofsky & Brady 1989 geometry, smaller), placed at random (seed 2026)
-    with gaps of at least 0.2 a between spheres and 0.3 a from the walls; the top wall moves at
-    U = 1 (time in a/U), the bottom is at rest; two-sphere lubrication (cutoff 2a); patch walls
-    of edge 1.0 a growing by 1.4 out to |z| = 2H, images |n| <= 2 plus the analytic tail;
-    20 steps of dt = 0.05.
+    49 unit spheres (a monolayer, centres at z = 0) at areal fraction phi_A = 0.4 in a square
+    cell L = H = 19.6 a (a/H = 0.051), a random non-overlapping start (`wallsd.configs`, seed 1,
+    gaps >= 0.05 a); the top wall moves at dU = 1 (time in a/dU), the bottom is at rest;
+    two-sphere and particle-wall lubrication; a weak short-range repulsion (F0 = 0.01,
+    tau = 227) so that pairs squeezed for long times do not reach round-off gaps; patch walls of
+    edge 1.0 a growing by 1.4 out to |z| = 2H, images |n| <= 2; Heun steps dt <= 1 (tolerance
+    1e-3 a) to t = 200 with the far field refreshed every 0.1 a of relative motion (multiple
+    time stepping: measured to cost < 1e-4 a in the positions, benchmarks/couette.py).
+    About 1.5 minutes on a 2-core machine.
     """
-    rng = np.random.default_rng(2026)
-    n, phi = 25, 0.4
-    H = float(np.sqrt(n * np.pi / phi))
-    pos = []
-    while len(pos) < n:
-        p = np.array([rng.uniform(0, H), rng.uniform(1.3, H - 1.3), 0.0])
-        ok = True
-        for q in pos:
-            d = p - q
-            d[0] -= H * np.round(d[0] / H)
-            if np.linalg.norm(d) < 2.2:
-                ok = False
-                break
-        if ok:
-            pos.append(p)
-    return Scene.from_dict(
-        {
-            "name": "default-couette-monolayer",
-            "spheres": {"positions": np.array(pos).tolist(), "radius": 1.0},
-            "walls": {"height": H, "period": H, "top_velocity": [1.0, 0.0, 0.0], "patch_size": 1.0,
-                      "patch_growth": 1.4, "images": 2},
-            "lubrication": {"cutoff": 2.0},
-            "run": {"dt": 0.05, "steps": 20, "output": "wallsd_default.h5"},
-        }
-    )
+    from .experiments import couette_cell
+
+    return couette_cell(49, 0.4, seed=1, duration=200.0, dt=1.0, far_field_refresh=0.1, repulsion=(0.01, 227.0),
+                        output="wallsd_default.h5", name="classic-couette-cell")

@@ -20,8 +20,9 @@ log = logging.getLogger(__name__)
 class ProgressWriter:
     """A one-line progress bar on a stream (the CLI's stderr), refreshed at most every 0.2 s."""
 
-    def __init__(self, total: int, stream=None, width: int = 30):
+    def __init__(self, total: int, stream=None, width: int = 30, duration: float | None = None):
         self.total = max(total, 1)
+        self.duration = duration
         self.stream = stream or sys.stderr
         self.width = width
         self._last = 0.0
@@ -29,17 +30,22 @@ class ProgressWriter:
 
     def frame(self, state, solution) -> None:
         now = _time.perf_counter()
-        if now - self._last < 0.2 and state.step < self.total:
+        if self.duration is not None:
+            frac = min(state.time / self.duration, 1.0)
+            done = state.time >= self.duration * (1 - 1e-12)
+            where = f"t = {state.time:.4g}/{self.duration:g}  step {state.step}"
+        else:
+            frac = min(state.step / self.total, 1.0)
+            done = state.step >= self.total
+            where = f"step {state.step}/{self.total}  t = {state.time:.4g}"
+        if now - self._last < 0.2 and not done:
             return
         self._last = now
-        frac = min(state.step / self.total, 1.0)
         bar = "#" * int(frac * self.width)
-        rate = state.step / max(now - self._t0, 1e-9)
-        self.stream.write(
-            f"\r[{bar:<{self.width}}] step {state.step}/{self.total}  t = {state.time:.4g}  "
-            f"{rate:.3g} steps/s"
-        )
-        if state.step >= self.total:
+        el = now - self._t0
+        eta = el * (1 - frac) / frac if frac > 0 else float("nan")
+        self.stream.write(f"\r[{bar:<{self.width}}] {where}  elapsed {el:.0f} s  ETA {eta:.0f} s   ")
+        if done:
             self.stream.write("\n")
         self.stream.flush()
 
@@ -111,6 +117,10 @@ class Simulation:
         def velocity(p):
             return self._solve_at(p).velocities
 
+        from . import resistance as _res
+
+        _res.reset_timings()
+        t_start = _time.perf_counter()
         try:
             while not self._done(target):
                 sol = self._solve_at(self.state.positions)
@@ -144,4 +154,8 @@ class Simulation:
             for w in self.writers:
                 w.close()
         self.stats["far_field_builds"] = self.far.builds
+        tim = dict(_res.TIMINGS)
+        tim["total"] = _time.perf_counter() - t_start
+        tim["other"] = tim["total"] - sum(v for k, v in tim.items() if k != "total")
+        self.stats["timings"] = tim
         return self.state

@@ -137,9 +137,10 @@ def test_toml_file_errors(tmp_path):
     assert sc.name == "bad" and sc.flow.gradient[0, 1] == 1.0
 
 
-def test_default_scene_is_a_couette_monolayer():
+def test_default_scene_is_the_classic_couette_cell():
     sc = wallsd.default_scene()
-    assert sc.n_spheres == 25 and sc.walls is not None
+    assert sc.n_spheres == 49 and sc.walls is not None
+    assert sc.walls.height == pytest.approx(19.6, abs=0.05) and sc.walls.period == pytest.approx(sc.walls.height)
     phi = np.sum(np.pi * sc.spheres.radii**2) / (sc.walls.height * sc.walls.period)
     assert phi == pytest.approx(0.4, rel=1e-12)
     assert wallsd.make_plan(sc).symmetry == "monolayer"
