@@ -5,9 +5,9 @@ a/dU; stresses in mu dU/H (eta_r = sigma_xy H/(mu dU)). The seed's classic cell:
 areal fraction phi_A = 0.4, a/H = 0.051 (H = L = 19.6 a), set velocity, two-sphere and
 particle-wall lubrication. The relative viscosity from the wall force and from the stresslets is
 recorded at every step; the times when a lubrication-connected cluster spans the gap from wall
-to wall are marked (the bursts of the seed's figure). The full run (t = 1000) is long on a small
-machine (see the README for the measured time per step); ``smoke=True`` runs 9 spheres for a
-few steps (seconds).
+to wall are marked (the bursts of the seed's figure). The run file goes to
+``out_dir/03_run.h5`` (render it with ``wallsd render``). The full run (t = 1000) takes about
+8 minutes on a 2-core machine (README); ``smoke=True`` runs 9 spheres for a few steps (seconds).
 """
 
 from pathlib import Path
@@ -18,18 +18,21 @@ from wallsd.experiments import couette_cell, shear
 
 
 def main(smoke: bool = False, out_dir: str | Path = "examples_output") -> dict:
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
     if smoke:
         sc = couette_cell(9, 0.4, seed=2, duration=2.0, dt=0.5, patch_size=1.5, patch_growth=1.5)
-    else:
-        sc = couette_cell(49, 0.4, seed=1, duration=1000.0, dt=0.5, far_field_refresh=0.25)
-    res = shear(sc)
+    else:  # the settings of the default `wallsd run`, to t = 1000
+        sc = couette_cell(49, 0.4, seed=1, duration=1000.0, dt=1.0, far_field_refresh=0.1, repulsion=(0.01, 227.0))
+    from wallsd.io.hdf5 import H5Writer
+    from wallsd.plan import make_plan
+
+    res = shear(sc, writers=[H5Writer(out / "03_run.h5", sc, make_plan(sc))])
     a = res.arrays()
     s = res.summary(skip=0.0 if smoke else 50.0)
     print(f"{sc.n_spheres} spheres, H = {sc.walls.height:.3g}: {len(a['time'])} frames in {res.wall_time:.3g} s; "
           f"eta_r (wall) = {s['eta_wall'][0]:.4f} +- {s['eta_wall'][1]:.2g}; "
           f"spanning {100 * s['spanning_fraction']:.0f} % of the time")
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
     try:
         from wallsd.render import _figure
 

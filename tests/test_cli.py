@@ -149,3 +149,69 @@ def test_resume_is_exact_with_multiple_time_stepping(tmp_path, monkeypatch, extr
         assert np.array_equal(a["frames/time"][...], b["frames/time"][...])
         assert np.array_equal(a["frames/positions"][...], b["frames/positions"][...])
         assert "far_ref" in b["checkpoint"]
+
+
+def test_report_vtk_render_mesh_validate_and_set(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    # a tiny Couette cell through --set overrides of the default scene
+    args = ["run", "-q", "--steps", "2", "--output", "c.h5", "--set", "walls.patch_size=2.0",
+            "--set", "walls.patch_growth=1.6"]
+    assert main(args) == 0
+    out = capsys.readouterr().out
+    assert "mean relative viscosity eta_r =" in out
+    assert main(["report", "c.h5"]) == 0
+    out = capsys.readouterr().out
+    assert "eta_wall" in out and "eta_stresslet" in out
+    assert main(["vtk", "c.h5", "-q", "--out", "vtk"]) == 0
+    assert (tmp_path / "vtk").is_dir() and list((tmp_path / "vtk").glob("*.pvd"))
+    assert main(["mesh", "-o", "m.vtu", "--period", "10", "--half-width", "20"]) == 0
+    assert main(["mesh", "m.vtu"]) == 0
+    assert "valid" in capsys.readouterr().out
+    assert main(["validate", "--quick"]) == 0
+    assert "FAIL" not in capsys.readouterr().out
+    # bad input: one line, exit 2, never a traceback
+    for bad in (["report", "missing.h5"], ["mesh", "missing.vtu"], ["mesh"], ["run", "-q", "--set", "walls.heigth=3"],
+                ["run", "-q", "--set", "nonsense"], ["render", "missing.h5", "-q"]):
+        assert main(bad) == 2, bad
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and err[0].startswith("wallsd: error:"), (bad, err)
+    (tmp_path / "broken.vtu").write_text("not a mesh")
+    assert main(["mesh", "broken.vtu"]) == 2
+
+
+def test_killed_run_leaves_a_readable_file_and_resumes(tmp_path):
+    """A run killed with SIGKILL mid-run leaves every flushed frame readable, and --resume
+    completes it to the same end as an uninterrupted run."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    (tmp_path / "s.toml").write_text(SCENE.replace("steps = 10", "steps = 400"))
+    cmd = [sys.executable, "-m", "wallsd.cli", "run", "s.toml", "-q"]
+    p = subprocess.Popen(cmd, cwd=tmp_path)
+    h5 = tmp_path / "pair.h5"
+    t0 = time.time()
+    while time.time() - t0 < 60:
+        time.sleep(0.2)
+        if h5.exists():
+            try:
+                with h5py.File(h5, "r", locking=False) as f:
+                    if f["frames/time"].shape[0] > 20:
+                        break
+            except Exception:
+                pass
+    p.send_signal(signal.SIGKILL)
+    p.wait()
+    import wallsd
+
+    run = wallsd.open_run(h5)
+    n_before = run.n_frames
+    assert 20 < n_before < 401
+    assert np.all(np.isfinite(run.positions))
+    assert subprocess.run(cmd + ["--resume"], cwd=tmp_path).returncode == 0
+    assert subprocess.run([sys.executable, "-m", "wallsd.cli", "run", "s.toml", "-q", "--output", "full.h5"],
+                          cwd=tmp_path).returncode == 0
+    with h5py.File(h5, "r") as a, h5py.File(tmp_path / "full.h5", "r") as b:
+        assert a["frames/step"][-1] == 400
+        assert np.array_equal(a["frames/positions"][-1], b["frames/positions"][-1])

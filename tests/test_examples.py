@@ -32,3 +32,29 @@ def test_example_02():
     assert n == 10
     assert 0.9 < ratio < 1.1  # slender-body theory (Batchelor 1970), see tests/validation/test_chains.py
     assert spread < 1e-2 < far_spread
+
+
+def test_example_03(tmp_path):
+    out = load("03_couette_viscosity").main(smoke=True, out_dir=tmp_path)
+    eta_w, eta_s = out["eta_wall"], out["eta_stresslet"]
+    assert np.all(eta_w > 1.0)  # spheres make the cell more viscous than the solvent
+    assert np.abs(eta_w - eta_s).max() <= 1e-10 * eta_w.max()  # the two routes (reciprocal theorem)
+    assert (tmp_path / "03_run.h5").is_file()
+
+
+def test_example_04(tmp_path):
+    out = load("04_plug_flow").main(smoke=True, out_dir=tmp_path)
+    H = out["height"]
+    c, u = out["centres"], out["mean"]
+    # velocities increase across the gap from the resting bottom wall to the moving top wall
+    ok = np.isfinite(u)
+    assert np.all(np.diff(u[ok]) > -0.05)
+    assert 0.0 <= np.nanmin(u) and np.nanmax(u) <= 1.0
+    assert c.min() > 0 and c.max() < H
+
+
+def test_example_05(tmp_path):
+    out = load("05_creep").main(smoke=True, out_dir=tmp_path)
+    # set force: sigma = eta_r mu U / H with sigma H = 1, so U_wall eta_r = 1 at every instant
+    assert np.allclose(out["wall_velocity"] * out["eta_wall"], 1.0, rtol=1e-10)
+    assert np.all(out["wall_velocity"] < 1.0)

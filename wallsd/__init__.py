@@ -7,6 +7,8 @@ Public API (stable names):
 * `grand_mobility`, `grand_resistance` -> `GrandMatrix` -- the matrices with their labels
 * `make_plan` -> `Plan` -- which terms a scene needs, unknowns, estimated cost
 * `Simulation` -- time integration with writers
+* `open_run` -- read an HDF5 run file (frames, per-frame rheology, provenance, the scene)
+* `wallsd.experiments` -- Couette-cell experiments; `wallsd.rheology`, `wallsd.observables`
 * errors: `WallsdError`, `SceneError`, `OverlapError`, `MeshError`, `SolverError`
 
 Reduced units: sphere radius a = 1, viscosity mu = 1 (see ARCHITECTURE.md).
@@ -36,6 +38,8 @@ __all__ = [
     "load_scene",
     "make_plan",
     "solve",
+    "open_run",
+    "Simulation",
     "__version__",
 ]
 
@@ -45,4 +49,8 @@ def __getattr__(name):  # lazy: the simulation pulls in h5py
         from .simulation import Simulation
 
         return Simulation
+    if name == "open_run":
+        from .io.vtk import read_run
+
+        return read_run
     raise AttributeError(f"module 'wallsd' has no attribute {name!r}")

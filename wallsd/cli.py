@@ -22,10 +22,17 @@ from pathlib import Path
 from .errors import SceneError, SolverError, WallsdError
 
 
-def _scene(path):
-    from .scene import default_scene, load_scene
+def _scene(path, overrides=None):
+    from .scene import Scene, apply_overrides, default_scene, load_scene
 
-    return default_scene() if path is None else load_scene(path)
+    if path is not None:
+        return load_scene(path, overrides)
+    sc = default_scene()
+    if overrides:
+        d = sc.to_dict()
+        d["name"] = sc.name
+        sc = Scene.from_dict(apply_overrides(d, overrides))
+    return sc
 
 
 def _cmd_run(args) -> int:
@@ -33,7 +40,7 @@ def _cmd_run(args) -> int:
     from .io.hdf5 import H5Writer, read_scene_dict, read_state
     from .simulation import ProgressWriter, Simulation
 
-    scene = _scene(args.scene)
+    scene = _scene(args.scene, args.set)
     run = scene.run
     if args.steps is not None:
         run = dataclasses.replace(run, steps=args.steps, duration=None)
@@ -98,7 +105,7 @@ def _print_viscosity(path) -> None:
 
     from .observables import block_average
 
-    with h5py.File(path, "r") as f:
+    with h5py.File(path, "r", locking=False) as f:
         g = f["frames"]
         if "eta_wall" not in g or g["eta_wall"].shape[0] < 2:
             return
@@ -113,12 +120,12 @@ def _print_viscosity(path) -> None:
 def _cmd_plan(args) -> int:
     from .plan import make_plan
 
-    print(make_plan(_scene(args.scene)))
+    print(make_plan(_scene(args.scene, args.set)))
     return 0
 
 
 def _cmd_check(args) -> int:
-    sc = _scene(args.scene)
+    sc = _scene(args.scene, args.set)
     print(f"{args.scene}: ok ({sc.n_spheres} spheres)")
     return 0
 
@@ -142,6 +149,22 @@ def build_parser() -> argparse.ArgumentParser:
     c = sub.add_parser("check", help="validate a scene file")
     c.add_argument("scene")
     c.set_defaults(func=_cmd_check)
+    for q in (r, pl, c):
+        q.add_argument("--set", action="append", default=[], metavar="TABLE.KEY=VALUE",
+                       help="override a scene entry (TOML value), e.g. --set walls.height=20 --set run.duration=50")
+    ms = sub.add_parser("mesh", help="generate a graded wall patch mesh, or inspect/validate one")
+    ms.add_argument("file", nargs="?", help="mesh file to inspect (meshio formats, e.g. .vtu)")
+    ms.add_argument("--wall-y", type=float, default=None, help="inspect: the wall plane y (default: from the file)")
+    ms.add_argument("--period", type=float, default=None, help="L [a] (generate; inspect: check the x coverage)")
+    ms.add_argument("--height", type=float, default=None, help="generate: wall plane y = height (top wall); default 0")
+    ms.add_argument("--half-width", type=float, default=None, help="generate: near region |z| <= half-width [a]")
+    ms.add_argument("--patch-size", type=float, default=0.5, help="generate: smallest patch edge [a]")
+    ms.add_argument("--growth", type=float, default=1.3, help="generate: patch edge growth away from z = 0")
+    ms.add_argument("--output", "-o", default=None, help="generate: write the mesh here")
+    ms.set_defaults(func=_cmd_mesh)
+    va = sub.add_parser("validate", help="run the exact-reference checks and print the error table")
+    va.add_argument("--quick", action="store_true", help="skip the checks that take more than a few seconds")
+    va.set_defaults(func=_cmd_validate)
     from .render import add_render_arguments, add_vtk_arguments
 
     rd = sub.add_parser("render", help="draw frames of a run file offscreen to PNG (pyvista)")
@@ -155,6 +178,55 @@ def build_parser() -> argparse.ArgumentParser:
     rp.add_argument("--skip", type=float, default=0.0, help="leave out frames before this time")
     rp.set_defaults(func=_cmd_report)
     return p
+
+
+def _cmd_mesh(args) -> int:
+    from .errors import MeshError
+    from .walls import PatchMesh, graded_edges, read_meshio, strip_mesh
+
+    if args.output is not None:
+        if args.period is None or args.half_width is None:
+            raise MeshError("mesh: generating needs --period and --half-width (and optionally --height, "
+                            "--patch-size, --growth)")
+        y = 0.0 if args.height is None else float(args.height)
+        ze = graded_edges(float(args.half_width), float(args.patch_size), float(args.growth))
+        nx = max(1, int(round(float(args.period) / float(args.patch_size))))
+        m = strip_mesh(y, float(args.period), float(args.half_width), z_edges=ze, nx=nx)
+        m.write(args.output)
+        print(f"wrote {args.output}: {m.n_patches} patches on y = {y:g}, 0 <= x < {args.period:g}, "
+              f"|z| <= {args.half_width:g}")
+        return 0
+    if args.file is None:
+        raise MeshError("mesh: give a mesh file to inspect, or --output (with --period, --half-width) to generate one")
+    y, L = args.wall_y, args.period
+    if y is None or L is None:  # infer the plane and the period from the points
+        pts = read_meshio(args.file).points
+        if len(pts) == 0:
+            raise MeshError(f"mesh: {args.file!r} has no points")
+        y = float(pts[0, 1]) if y is None else y
+        L = float(pts[:, 0].max() - pts[:, 0].min()) if L is None else L
+    m = PatchMesh.read(args.file, y_wall=y, period=L)
+    r = m.rectangles()
+    dx, dz = r[:, 1] - r[:, 0], r[:, 3] - r[:, 2]
+    print(f"{args.file}: {m.n_patches} patches on y = {m.y_wall:g}, 0 <= x < {m.period:g}, |z| <= {m.half_width:g}; "
+          f"edges x {dx.min():.3g}..{dx.max():.3g}, z {dz.min():.3g}..{dz.max():.3g}; valid")
+    return 0
+
+
+def _cmd_validate(args) -> int:
+    from .validate import run_checks
+
+    rows = run_checks(quick=args.quick)
+    w = max(len(r[0]) for r in rows)
+    print(f"{'check':<{w}}  {'reference':<34} {'error':>10} {'tolerance':>10}  result")
+    bad = 0
+    for name, ref, err, tol in rows:
+        ok = err <= tol
+        bad += not ok
+        print(f"{name:<{w}}  {ref:<34} {err:>10.2e} {tol:>10.1e}  {'ok' if ok else 'FAIL'}")
+    if bad:
+        raise SolverError(f"validate: {bad} check(s) outside their tolerance")
+    return 0
 
 
 def _cmd_render(args) -> int:

@@ -753,8 +753,38 @@ def is_monolayer(scene: Scene) -> bool:
     return monolayer_violation(scene) is None
 
 
-def load_scene(path: str | Path) -> Scene:
-    """Read a scene from a TOML file (layout in this module's docstring).
+def apply_overrides(d: dict, overrides) -> dict:
+    """Apply ``"table.key=value"`` overrides (the CLI's ``--set``) to a scene dict, in place.
+
+    ``value`` is read as a TOML value (``2.5``, ``true``, ``[1.0, 0.0, 0.0]``, ``"x.h5"``); a bare
+    word that is not valid TOML is taken as a string. ``key=value`` without a table sets a
+    top-level key (e.g. ``name``). Unknown keys are caught by `Scene.from_dict` as usual.
+    """
+    for item in overrides or ():
+        if not isinstance(item, str) or "=" not in item:
+            raise SceneError(f"--set: expected table.key=value, got {item!r}")
+        key, raw = item.split("=", 1)
+        key = key.strip()
+        try:
+            value = tomllib.loads(f"v = {raw.strip()}")["v"]
+        except tomllib.TOMLDecodeError:
+            value = raw.strip()
+        parts = key.split(".")
+        if not all(parts) or len(parts) > 2:
+            raise SceneError(f"--set: expected table.key=value (one dot), got {item!r}")
+        if len(parts) == 1:
+            d[parts[0]] = value
+        else:
+            t = d.setdefault(parts[0], {})
+            if not isinstance(t, dict):
+                raise SceneError(f"--set {item!r}: [{parts[0]}] is not a table in this scene")
+            t[parts[1]] = value
+    return d
+
+
+def load_scene(path: str | Path, overrides=None) -> Scene:
+    """Read a scene from a TOML file (layout in this module's docstring), with optional
+    ``"table.key=value"`` overrides (`apply_overrides`).
 
     Raises
     ------
@@ -774,6 +804,7 @@ def load_scene(path: str | Path) -> Scene:
         for key in ("bottom_mesh", "top_mesh"):
             if isinstance(w.get(key), str) and not Path(w[key]).is_absolute():
                 w[key] = str((p.parent / w[key]).resolve())
+    apply_overrides(d, overrides)
     sc = Scene.from_dict(d)
     if sc.name == "unnamed":
         sc = replace(sc, name=p.stem)

@@ -112,16 +112,8 @@ class PatchMesh:
     def read(cls, path, *, y_wall: float, period: float, half_width: float | None = None) -> "PatchMesh":
         """Read a mesh file with meshio and validate it for the wall ``y = y_wall``; with
         ``half_width=None`` the near region's Zc is the largest |z| of the mesh's cells."""
-        import meshio
-
-        p = Path(path)
-        if not p.is_file():
-            raise MeshError(f"mesh file {str(p)!r} not found")
-        try:
-            m = meshio.read(str(p))
-        except (Exception, SystemExit) as exc:  # meshio raises many types, some readers sys.exit
-            raise MeshError(f"mesh file {str(p)!r} could not be read by meshio: {exc}") from None
-        return cls.from_meshio(m, y_wall=y_wall, period=period, half_width=half_width, source=str(p))
+        m = read_meshio(path)
+        return cls.from_meshio(m, y_wall=y_wall, period=period, half_width=half_width, source=str(path))
 
     @classmethod
     def from_meshio(cls, m, *, y_wall, period, half_width, source="mesh") -> "PatchMesh":
@@ -147,6 +139,20 @@ class PatchMesh:
 
 def _tri_area(t: np.ndarray) -> np.ndarray:
     return 0.5 * np.linalg.norm(np.cross(t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]), axis=1)
+
+
+def read_meshio(path):
+    """``meshio.read`` with every failure (including readers that call sys.exit) as a MeshError."""
+    import meshio
+
+    p = Path(path)
+    if not p.is_file():
+        raise MeshError(f"mesh file {str(p)!r} not found")
+    try:
+        return meshio.read(str(p))
+    except (Exception, SystemExit) as exc:  # meshio raises many types, some readers sys.exit
+        why = "meshio cannot parse it as a file of its format" if isinstance(exc, SystemExit) else str(exc)
+        raise MeshError(f"mesh file {str(p)!r} could not be read: {why}; check the file and its extension") from None
 
 
 def graded_edges(half_width: float, h_min: float, growth: float) -> np.ndarray:

@@ -163,7 +163,7 @@ def _open_run_file(path):
     from ..errors import SceneError
 
     try:
-        f = h5py.File(path, "r")
+        f = h5py.File(path, "r", locking=False)
     except OSError as exc:
         raise SceneError(f"{str(path)!r} is not a readable HDF5 run file ({exc}); resume needs a file "
                          "written by `wallsd run`") from None

@@ -44,6 +44,7 @@ import h5py
 import numpy as np
 
 from ..errors import MeshError, SceneError, WallsdError
+from .hdf5 import OBSERVABLES
 
 __all__ = ["RunFrames", "read_run", "scene_of_run", "run_walls", "write_vtk", "write_pvd", "read_pvd",
            "sphere_glyphs", "import_pyvista"]
@@ -65,6 +66,8 @@ class RunFrames:
     positions, velocities, angular_velocities : (T, N, 3)
     stresslets : (T, N, 3, 3) or None
     wall_forces, wall_velocities : (T, 2, 3) or None (bottom, top)
+    observables : dict of (T,) arrays or None: the per-frame rheology (`wallsd.io.hdf5.OBSERVABLES`)
+    attrs : dict, the file's provenance attributes (version, git commit, created, scene, plan)
     """
 
     path: Path
@@ -78,6 +81,13 @@ class RunFrames:
     stresslets: np.ndarray | None
     wall_forces: np.ndarray | None
     wall_velocities: np.ndarray | None
+    observables: dict | None = None
+    attrs: dict | None = None
+
+    @property
+    def scene(self):
+        """The `wallsd.scene.Scene` of the run (see `scene_of_run`)."""
+        return scene_of_run(self)
 
     @property
     def n_frames(self) -> int:
@@ -112,7 +122,8 @@ def _radii_from_dict(d: dict, n: int) -> np.ndarray:
 
 
 def read_run(run_path) -> RunFrames:
-    """Load every frame of an HDF5 run file written by `wallsd.io.hdf5.H5Writer`.
+    """Load every frame of an HDF5 run file written by `wallsd.io.hdf5.H5Writer` (also
+    `wallsd.open_run`).
 
     Raises SceneError when the file is missing, unreadable or not a wallsd run file, or has no
     frames yet."""
@@ -120,7 +131,7 @@ def read_run(run_path) -> RunFrames:
     if not p.is_file():
         raise SceneError(f"run file {str(p)!r} not found; write one with `wallsd run`")
     try:
-        f = h5py.File(p, "r")
+        f = h5py.File(p, "r", locking=False)
     except OSError as exc:
         raise SceneError(f"{str(p)!r} is not a readable HDF5 run file ({exc})") from None
     with f:
@@ -151,6 +162,8 @@ def read_run(run_path) -> RunFrames:
             stresslets=opt("stresslets"),
             wall_forces=opt("wall_forces"),
             wall_velocities=opt("wall_velocities"),
+            observables={k: np.array(g[k], float) for k in OBSERVABLES if k in g} or None,
+            attrs={k: (v if isinstance(v, (int, float)) else str(v)) for k, v in f.attrs.items()},
         )
 
 
