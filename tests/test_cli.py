@@ -159,9 +159,11 @@ def test_report_vtk_render_mesh_validate_and_set(tmp_path, monkeypatch, capsys):
     assert main(args) == 0
     out = capsys.readouterr().out
     assert "mean relative viscosity eta_r =" in out
-    assert main(["report", "c.h5"]) == 0
+    assert main(["report", "c.h5", "--plots", "plots"]) == 0
     out = capsys.readouterr().out
     assert "eta_wall" in out and "eta_stresslet" in out
+    assert {p.name for p in (tmp_path / "plots").glob("*.png")} == {
+        "c_viscosity.png", "c_velocity_profile.png", "c_concentration_profile.png", "c_g_of_r.png"}
     assert main(["vtk", "c.h5", "-q", "--out", "vtk"]) == 0
     assert (tmp_path / "vtk").is_dir() and list((tmp_path / "vtk").glob("*.pvd"))
     assert main(["mesh", "-o", "m.vtu", "--period", "10", "--half-width", "20"]) == 0

@@ -176,6 +176,8 @@ def build_parser() -> argparse.ArgumentParser:
     rp = sub.add_parser("report", help="summary table of a run file's rheology (block-averaged)")
     rp.add_argument("run", help="HDF5 run file written by `wallsd run`")
     rp.add_argument("--skip", type=float, default=0.0, help="leave out frames before this time")
+    rp.add_argument("--plots", default=None, metavar="DIR",
+                    help="also write PNG plots (viscosity trace, velocity and concentration profiles, g(r)) here")
     rp.set_defaults(func=_cmd_report)
     return p
 
@@ -267,7 +269,43 @@ def _cmd_report(args) -> int:
             b = block_average(v)
             flag = "" if b.converged else "  (not converged: run longer)"
             print(f"{n:<14} {b.mean:>12.6g} {b.stderr:>12.3g} {b.n_blocks:>7d}{flag}")
+    if args.plots:
+        _report_plots(args.run, args.plots, args.skip)
     return 0
+
+
+def _report_plots(run_path, out_dir, skip) -> None:
+    import numpy as np
+
+    from .io.vtk import read_run
+    from .observables import concentration_profile, pair_correlation, velocity_profile
+    from .render import plot_profile, plot_trace
+
+    run = read_run(run_path)
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    keep = run.time >= skip
+    stem = Path(run_path).stem
+    written = []
+    if run.observables and "eta_wall" in run.observables:
+        ob = run.observables
+        cols = [ob[k] for k in ("eta_wall", "eta_stresslet") if k in ob]
+        written.append(plot_trace(run.time, np.column_stack(cols), out / f"{stem}_viscosity.png",
+                                  labels=["wall force", "stresslets"][: len(cols)], xlabel="t", ylabel="eta_r"))
+    if run.height is not None and keep.any():
+        H, L = run.height, run.period
+        y = run.positions[keep, :, 1]
+        vp = velocity_profile(y.ravel(), run.velocities[keep, :, 0].ravel(), H, 10)
+        written.append(plot_profile(vp.centres, vp.mean, out / f"{stem}_velocity_profile.png", height=H,
+                                    xlabel="u_x", labels="spheres"))
+        cp = concentration_profile(y, run.radii, H, 20, L)
+        written.append(plot_profile(cp.centres, cp.area_fraction, out / f"{stem}_concentration_profile.png",
+                                    height=H, xlabel="area fraction", marker="."))
+        if np.allclose(run.positions[..., 2], 0.0):
+            pc = pair_correlation(run.positions[keep], run.radii, H, L, min(L / 2, H) * 0.99, 40)
+            written.append(plot_trace(pc.r, pc.g, out / f"{stem}_g_of_r.png", xlabel="r / a", ylabel="g(r)"))
+    for w in written:
+        print(f"wrote {w}")
 
 
 def main(argv=None) -> int:

@@ -88,3 +88,31 @@ def repulsion_forces(positions: np.ndarray, radii: np.ndarray, F0: float, tau: f
     np.add.at(f, j, fj)
     np.add.at(f, i, -fj)
     return f
+
+
+def wall_repulsion_forces(positions: np.ndarray, radii: np.ndarray, height: float, F0: float, tau: float):
+    """Repulsive forces (N, 3) [force] of the walls y = 0 and y = height on each sphere: the law of
+    `repulsion_forces` with ``xi = wall gap / a`` along +-e_y. Returns (total, from_bottom (N,),
+    from_top (N,)), the last two the y components of each wall's share.
+
+    Raises OverlapError if a sphere touches or crosses a wall.
+    """
+    y = positions[:, 1]
+    gb = (y - radii) / radii
+    gt = (height - y - radii) / radii
+    if (gb <= 0).any() or (gt <= 0).any():
+        k = int(np.argmin(np.minimum(gb, gt)))
+        raise OverlapError(f"sphere {k} touches or crosses a wall (scaled gap {min(gb[k], gt[k]):.3g}); the "
+                           "repulsive force is infinite there; reduce the time step")
+
+    def law(xi):
+        out = np.zeros_like(xi)
+        near = tau * xi < REPULSION_RANGE
+        x = xi[near]
+        out[near] = F0 * tau * np.exp(-tau * x) / (-np.expm1(-tau * x))
+        return out
+
+    fb, ft = law(gb), -law(gt)
+    f = np.zeros((len(radii), 3))
+    f[:, 1] = fb + ft
+    return f, fb, ft

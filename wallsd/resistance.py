@@ -29,7 +29,7 @@ import scipy.linalg as sla
 
 from .dofs import DofMap, components_to_tensor, tensor_to_components
 from .errors import SceneError, SolverError
-from .forces import repulsion_forces
+from .forces import repulsion_forces, wall_repulsion_forces
 from .mobility import GrandMatrix, mobility_matrix
 from .plan import Plan, make_plan
 from .scene import Scene
@@ -277,12 +277,15 @@ def grand_resistance(scene: Scene) -> GrandMatrix:
 
 
 def external_forces(scene: Scene) -> np.ndarray:
-    """Applied plus interparticle forces on each sphere, (N, 3) [force]."""
+    """Applied plus interparticle forces on each sphere (and the walls' repulsion when
+    ``[interparticle] walls``), (N, 3) [force]."""
     s = scene.spheres
     f = np.array(s.forces)
     if scene.interparticle is not None:
-        f = f + repulsion_forces(s.positions, s.radii, scene.interparticle.F0, scene.interparticle.tau,
-                                 _period(scene))
+        ip = scene.interparticle
+        f = f + repulsion_forces(s.positions, s.radii, ip.F0, ip.tau, _period(scene))
+        if scene.walls is not None and ip.walls:
+            f = f + wall_repulsion_forces(s.positions, s.radii, float(scene.walls.height), ip.F0, ip.tau)[0]
     return f
 
 

@@ -18,7 +18,8 @@ of the non-hydrodynamic forces and the antisymmetric part of the torques)::
 with S Batchelor's stresslet, L the torque on the fluid, ``f`` the repulsive force on the second
 sphere of a pair and ``r`` the minimum-image vector to it (pair virial; periodic-safe), and
 ``F^app`` the applied (external) forces, whose dipole is taken about the bottom wall (the only
-component a slit defines: the force is transmitted to the walls in proportion to height). Then::
+component a slit defines: the force is transmitted to the walls in proportion to height); the
+walls' repulsion (normal) adds its dipole about the wall that exerts it, to Pi_yy only. Then::
 
     eta_r(stresslet) = 1 + Pi_xy / (mu gamma),   N1 = Pi_xx - Pi_yy,   N2 = Pi_yy - Pi_zz
 
@@ -33,7 +34,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .forces import repulsion_pairs
+from .forces import repulsion_pairs, wall_repulsion_forces
 
 _EPS = np.zeros((3, 3, 3))
 _EPS[0, 1, 2] = _EPS[1, 2, 0] = _EPS[2, 0, 1] = 1.0
@@ -75,6 +76,9 @@ def particle_stress(scene, solution) -> np.ndarray:
         ip = scene.interparticle
         i, j, rvec, fj = repulsion_pairs(x, scene.spheres.radii, ip.F0, ip.tau, float(scene.walls.period))
         dip += np.einsum("pj,pk->jk", fj, rvec)
+        if ip.walls:  # wall-sphere repulsion: a normal force dipole about the wall that exerts it
+            _, fb, ft = wall_repulsion_forces(x, scene.spheres.radii, float(scene.walls.height), ip.F0, ip.tau)
+            dip[1, 1] += float(np.sum(fb * x[:, 1]) + np.sum(ft * (x[:, 1] - float(scene.walls.height))))
     # fixed spheres: their forces on the fluid are outputs; their dipole about the bottom wall
     Ff = np.where(free[:, None], 0.0, solution.forces)
     dip[:, 1] += (Ff * x[:, 1:2]).sum(axis=0)

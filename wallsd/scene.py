@@ -296,18 +296,26 @@ class Repulsion:
     """Short-range repulsion ``F0 tau exp(-tau xi) / (1 - exp(-tau xi))`` along the line of
     centres, ``xi = gap / a_mean`` with ``a_mean = (a_i + a_j)/2`` (Brady & Bossis 1985).
 
+    Between walls the same law acts between each sphere and each wall, with ``xi = wall gap / a``
+    along the wall normal (``walls = true``, the default): without it a sphere pressed towards a
+    wall approaches it exponentially in time (lubrication) and reaches round-off gaps.
+
     Attributes
     ----------
     F0 : float [force]
     tau : float [1], inverse range in units of a_mean
+    walls : bool, also repel the spheres from the walls (between walls only)
     """
 
     F0: float = 1.0
     tau: float = 227.0
+    walls: bool = True
 
     def __post_init__(self):
         _number(self.F0, "[interparticle] F0", positive=True)
         _number(self.tau, "[interparticle] tau", positive=True)
+        if not isinstance(self.walls, bool):
+            raise SceneError(f"[interparticle] walls: expected true or false, got {self.walls!r}")
 
 
 @dataclass(frozen=True)
@@ -582,7 +590,7 @@ class Scene:
         flow = _flow_from(d.get("flow", {}))
         inter = None
         if "interparticle" in d:
-            _check_keys(d["interparticle"], ("kind", "F0", "tau"), "[interparticle]")
+            _check_keys(d["interparticle"], ("kind", "F0", "tau", "walls"), "[interparticle]")
             t = dict(d["interparticle"])
             kind = t.pop("kind", "repulsion")
             _choice(kind, ("repulsion", "none"), "[interparticle] kind")

@@ -9,12 +9,19 @@ from dataclasses import replace
 
 import numpy as np
 
+from .errors import OverlapError
 from .integrate import State, euler_step, heun_step
 from .plan import make_plan
 from .resistance import FarFieldCache, solve
 from .scene import Scene
 
 log = logging.getLogger(__name__)
+
+
+#: A run whose adaptive steps stay below dt * STALL_FRACTION for STALL_STEPS steps in a row is
+#: stopped with an OverlapError (it would otherwise crawl at the gap floor).
+STALL_FRACTION = 1e-3
+STALL_STEPS = 500
 
 
 class ProgressWriter:
@@ -121,6 +128,7 @@ class Simulation:
 
         _res.reset_timings()
         t_start = _time.perf_counter()
+        short = 0
         try:
             while not self._done(target):
                 sol = self._solve_at(self.state.positions)
@@ -137,10 +145,16 @@ class Simulation:
                     h = self.state.dt or run.dt
                     if run.duration is not None:
                         h = min(h, run.duration - self.state.time)
-                    new, _, _, nxt = heun_step(velocity, self.state, radii, h, run.tolerance, U0=sol.velocities,
-                                               dt_max=run.dt, advice=self._advice, cell=self._cell,
-                                               stats=self.stats)
+                    new, _, h_done, nxt = heun_step(velocity, self.state, radii, h, run.tolerance, U0=sol.velocities,
+                                                    dt_max=run.dt, advice=self._advice, cell=self._cell,
+                                                    stats=self.stats)
                     new = replace(new, dt=nxt)
+                    short = short + 1 if h_done < run.dt * STALL_FRACTION else 0
+                    if short >= STALL_STEPS:
+                        raise OverlapError(
+                            f"the run stalled at t = {new.time:.6g}: {short} steps in a row shorter than "
+                            f"dt x {STALL_FRACTION:g} (spheres pressed against each other or a wall down to the "
+                            f"gap floor); {self._advice}")
                 if self.far._ref is not None and self.far.refresh > 0:
                     new = replace(new, far_ref=np.array(self.far._ref))
                 self.state = new

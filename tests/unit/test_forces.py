@@ -31,3 +31,15 @@ def test_unequal_radii_scaled_gap():
 def test_overlap_is_an_error():
     with pytest.raises(OverlapError, match="spheres 0 and 1"):
         repulsion_forces(np.array([[0.0, 0, 0], [1.9, 0, 0]]), np.ones(2), 1.0, 10.0)
+
+
+def test_wall_repulsion_pushes_away_from_each_wall():
+    from wallsd.forces import wall_repulsion_forces
+
+    x = np.array([[1.0, 1.01, 0.0], [2.0, 8.98, 0.0], [5.0, 5.0, 0.0]])
+    f, fb, ft = wall_repulsion_forces(x, np.ones(3), 10.0, 1.0, 100.0)
+    xi = 0.01
+    assert f[0, 1] == pytest.approx(100 * np.exp(-100 * xi) / (1 - np.exp(-100 * xi)), rel=1e-12)
+    assert f[1, 1] == pytest.approx(-100 * np.exp(-2.0) / (1 - np.exp(-2.0)), rel=1e-12)
+    assert f[2, 1] == 0.0 and np.all(f[:, [0, 2]] == 0)
+    assert fb[1] == 0 and ft[0] == 0
