@@ -159,6 +159,15 @@ def test_report_vtk_render_mesh_validate_and_set(tmp_path, monkeypatch, capsys):
     assert main(args) == 0
     out = capsys.readouterr().out
     assert "mean relative viscosity eta_r =" in out
+    # the scene is stored as TOML too, and loads back to the same scene
+    import wallsd
+
+    with h5py.File("c.h5", "r") as f:
+        (tmp_path / "back.toml").write_text(f.attrs["scene_toml"])
+        stored = json.loads(f.attrs["scene"])
+        assert set(json.loads(f.attrs["versions"])) >= {"wallsd", "numpy", "scipy", "numba", "h5py"}
+    back = wallsd.load_scene(tmp_path / "back.toml").to_dict()
+    assert json.loads(json.dumps(back)) == stored
     assert main(["report", "c.h5", "--plots", "plots"]) == 0
     out = capsys.readouterr().out
     assert "eta_wall" in out and "eta_stresslet" in out

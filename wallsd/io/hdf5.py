@@ -2,7 +2,9 @@
 
 Layout::
 
-    /                     attrs: wallsd_version, git_commit, created, scene (JSON), plan (JSON)
+    /                     attrs: wallsd_version, versions (JSON: numpy, scipy, numba, h5py),
+                          git_commit, created, scene (JSON), scene_toml (the non-default
+                          entries as TOML, loadable with wallsd.load_scene), plan (JSON)
     /frames/time          (T,)          [time]
     /frames/step          (T,)          int
     /frames/positions     (T, N, 3)     [length]
@@ -36,6 +38,40 @@ from .. import __version__
 #: Per-frame rheology written between walls (`wallsd.rheology.observables`); the last three
 #: need stresslets (FTS level).
 OBSERVABLES = ("shear_rate", "sigma_xy", "eta_wall", "eta_stresslet", "N1", "N2")
+
+
+def _toml_value(v) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, (int, np.integer)):
+        return str(int(v))
+    if isinstance(v, (float, np.floating)):
+        return repr(float(v))
+    if isinstance(v, str):
+        return json.dumps(v)  # a JSON string is a valid TOML basic string
+    if isinstance(v, (list, tuple, np.ndarray)):
+        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+    raise TypeError(f"cannot write {type(v).__name__} as TOML")
+
+
+def to_toml(d: dict) -> str:
+    """A scene dict (`Scene.to_dict`: scalars, lists, one level of tables) as TOML text that
+    `wallsd.load_scene` reads back."""
+    lines = [f"{k} = {_toml_value(v)}" for k, v in d.items() if not isinstance(v, dict)]
+    for k, v in d.items():
+        if isinstance(v, dict):
+            lines.append(f"\n[{k}]")
+            lines += [f"{kk} = {_toml_value(vv)}" for kk, vv in v.items() if vv is not None]
+    return "\n".join(lines) + "\n"
+
+
+def versions() -> str:
+    """Versions of wallsd and of the libraries that compute (JSON)."""
+    import numba
+    import scipy
+
+    return json.dumps({"wallsd": __version__, "numpy": np.__version__, "scipy": scipy.__version__,
+                       "numba": numba.__version__, "h5py": h5py.__version__})
 
 
 def git_commit() -> str:
@@ -89,6 +125,10 @@ class H5Writer:
         a["git_commit"] = git_commit()
         a["created"] = _dt.datetime.now(_dt.timezone.utc).isoformat()
         a["scene"] = json.dumps(scene.to_dict())
+        d = scene.to_dict()
+        d["name"] = scene.name
+        a["scene_toml"] = to_toml(d)
+        a["versions"] = versions()
         a["plan"] = json.dumps(plan.to_dict())
         g = self.f.create_group("frames")
         g.create_dataset("time", (0,), maxshape=(None,), dtype="f8", chunks=(256,))
