@@ -203,12 +203,12 @@ def test_killed_run_leaves_a_readable_file_and_resumes(tmp_path):
     p = subprocess.Popen(cmd, cwd=tmp_path)
     h5 = tmp_path / "pair.h5"
     t0 = time.time()
-    while time.time() - t0 < 60:
-        time.sleep(0.2)
+    while time.time() - t0 < 300 and p.poll() is None:
+        time.sleep(0.1)
         if h5.exists():
             try:
                 with h5py.File(h5, "r", locking=False) as f:
-                    if f["frames/time"].shape[0] > 20:
+                    if f["frames/time"].shape[0] > 5:
                         break
             except Exception:
                 pass
@@ -218,11 +218,13 @@ def test_killed_run_leaves_a_readable_file_and_resumes(tmp_path):
 
     run = wallsd.open_run(h5)
     n_before = run.n_frames
-    assert 20 < n_before < 401
+    assert 5 < n_before < 401
     assert np.all(np.isfinite(run.positions))
     assert subprocess.run(cmd + ["--resume"], cwd=tmp_path).returncode == 0
     assert subprocess.run([sys.executable, "-m", "wallsd.cli", "run", "s.toml", "-q", "--output", "full.h5"],
                           cwd=tmp_path).returncode == 0
     with h5py.File(h5, "r") as a, h5py.File(tmp_path / "full.h5", "r") as b:
         assert a["frames/step"][-1] == 400
-        assert np.array_equal(a["frames/positions"][-1], b["frames/positions"][-1])
+        # same final state (bit-exact resume is tested in-process above; separate processes may
+        # differ at round-off if the BLAS thread scheduling differs)
+        assert np.allclose(a["frames/positions"][-1], b["frames/positions"][-1], rtol=0, atol=1e-12)

@@ -162,6 +162,11 @@ def build_parser() -> argparse.ArgumentParser:
     ms.add_argument("--growth", type=float, default=1.3, help="generate: patch edge growth away from z = 0")
     ms.add_argument("--output", "-o", default=None, help="generate: write the mesh here")
     ms.set_defaults(func=_cmd_mesh)
+    from .sweep import add_sweep_arguments
+
+    sw = sub.add_parser("sweep", help="run a parameter sweep: many runs, one summary table and plots")
+    add_sweep_arguments(sw)
+    sw.set_defaults(func=_cmd_sweep)
     va = sub.add_parser("validate", help="run the exact-reference checks and print the error table")
     va.add_argument("--quick", action="store_true", help="skip the checks that take more than a few seconds")
     va.set_defaults(func=_cmd_validate)
@@ -229,6 +234,12 @@ def _cmd_validate(args) -> int:
     if bad:
         raise SolverError(f"validate: {bad} check(s) outside their tolerance")
     return 0
+
+
+def _cmd_sweep(args) -> int:
+    from .sweep import cli_sweep
+
+    return cli_sweep(args)
 
 
 def _cmd_render(args) -> int:

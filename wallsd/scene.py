@@ -360,13 +360,19 @@ class Numerics:
         spheres' mean displacement since the last build; lubrication, interparticle forces and
         the particle-wall corrections are evaluated at every configuration. 0 (default) rebuilds
         it every time (exact).
+    preset : {"fast", "default", "accurate"} or None
+        Fill the numerical knobs a scene does not set itself from a measured preset (`PRESETS`;
+        error and cost in the README, from benchmarks/report.py). Explicit keys win.
     """
 
     level: str = "FTS"
     symmetry: str = "auto"
     far_field_refresh: float = 0.0
+    preset: str | None = None
 
     def __post_init__(self):
+        if self.preset is not None:
+            _choice(self.preset, tuple(PRESETS), "[numerics] preset")
         _choice(self.level, ("FTS", "FT"), "[numerics] level")
         _choice(self.symmetry, ("auto", "none", "monolayer"), "[numerics] symmetry")
         _number(self.far_field_refresh, "[numerics] far_field_refresh", nonneg=True)
@@ -616,6 +622,10 @@ class Scene:
             walls = Walls(**d["walls"])
         num = d.get("numerics", {})
         _check_keys(num, [f.name for f in fields(Numerics)], "[numerics]")
+        if num.get("preset") is not None:
+            d = _apply_preset(d, num["preset"])
+            num = d["numerics"]
+            walls = Walls(**d["walls"]) if walls is not None else None
         run = d.get("run", {})
         _check_keys(run, [f.name for f in fields(Run)], "[run]")
         name = d.get("name", "unnamed")
@@ -759,6 +769,31 @@ def monolayer_violation(scene: Scene) -> str | None:
 def is_monolayer(scene: Scene) -> bool:
     """True if the scene is symmetric under z -> -z (monolayer reduction applies)."""
     return monolayer_violation(scene) is None
+
+
+#: Measured presets of the numerical knobs (benchmarks/report.py; README "Presets"): for each
+#: table, the keys a scene gets when it does not set them itself.
+PRESETS = {
+    "fast": {"walls": {"patch_size": 1.0, "patch_growth": 1.4, "images": 1},
+             "numerics": {"far_field_refresh": 0.25}, "run": {"tolerance": 3e-3}},
+    "default": {"walls": {"patch_size": 0.5, "patch_growth": 1.3, "images": 2},
+                "numerics": {"far_field_refresh": 0.1}, "run": {"tolerance": 1e-3}},
+    "accurate": {"walls": {"patch_size": 0.35, "patch_growth": 1.2, "images": 4},
+                 "numerics": {"far_field_refresh": 0.0}, "run": {"tolerance": 1e-4}},
+}
+
+
+def _apply_preset(d: dict, name: str) -> dict:
+    """A copy of the scene dict with the preset's knobs filled in where the scene is silent."""
+    _choice(name, tuple(PRESETS), "[numerics] preset")
+    out = {k: (dict(v) if isinstance(v, dict) else v) for k, v in d.items()}
+    for table, knobs in PRESETS[name].items():
+        if table == "walls" and ("walls" not in out or out["walls"].get("bottom_mesh")):
+            continue  # no walls, or meshes from files: the patch knobs do not apply
+        t = out.setdefault(table, {})
+        for k, v in knobs.items():
+            t.setdefault(k, v)
+    return out
 
 
 def apply_overrides(d: dict, overrides) -> dict:
