@@ -12,8 +12,9 @@ Static errors against exact references, each with its run time measured in the s
   against the same computation with 8 images (converged to ~1e-6);
 * near-wall patch error -- one sphere at h = 2 a near one wall of a wide cell against the one-wall
   closed form (Swan & Brady 2007);
-* lubrication cutoff -- a random phi_A = 0.4 monolayer in a Couette cell: the velocities against
-  the same solve with cutoff 6 (all pairs within 6 a corrected).
+* pair lubrication cutoff -- a random phi_A = 0.4 monolayer in a Couette cell: the velocities and
+  stresslets against the same solve with cutoff 6 (all pairs within 6 a corrected; the wall
+  cutoff stays 2).
 
 Dynamic errors against a converged reference run (25 spheres, phi_A = 0.4, H = L = 14 a, two
 strain units from the same start; reference: far field rebuilt every solve, tolerance 1e-5):
@@ -114,7 +115,7 @@ def static_cutoff():
         return wallsd.Scene.from_dict({
             "spheres": {"positions": pos.tolist(), "radii": radii.tolist()},
             "walls": {"height": 14.0, "period": L, "top_velocity": [1.0, 0.0, 0.0], "patch_size": 1.0, "patch_growth": 1.4},
-            "lubrication": {"cutoff": cut, "wall_cutoff": cut},
+            "lubrication": {"cutoff": cut},
         })
     ref = wallsd.solve(scene(6.0))
     rows = []
@@ -125,7 +126,7 @@ def static_cutoff():
         e = np.abs(sol.velocities - ref.velocities).max()
         es = np.abs(sol.stresslets - ref.stresslets).max() / np.abs(ref.stresslets).max()
         rows.append({"cutoff": cut, "max |dU|": e, "rel err S": es, "solve s": t})
-    ROWS["lubrication cutoff (25 spheres, phi_A 0.4; reference: cutoff 6)"] = rows
+    ROWS["pair lubrication cutoff (25 spheres, phi_A 0.4; reference: cutoff 6)"] = rows
 
 
 def dynamic(quick):

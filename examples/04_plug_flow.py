@@ -17,7 +17,7 @@ from wallsd.observables import velocity_profile
 
 def main(smoke: bool = False, out_dir: str | Path = "examples_output") -> dict:
     sc = couette_cell(25, 0.6, seed=3, duration=1.0 if smoke else 100.0, dt=0.25,
-                      repulsion=(1.0, 227.0), patch_size=1.5 if smoke else 1.0,
+                      repulsion=(0.01, 227.0), patch_size=1.5 if smoke else 1.0,
                       far_field_refresh=0.0 if smoke else 0.25)
     res = shear(sc)
     a = res.arrays()
