@@ -1,10 +1,14 @@
-"""Example 04: plug flow of a concentrated monolayer (Brady & Bossis 1988).
+"""Example 04: the velocity profile of a concentrated monolayer (Brady & Bossis 1988, plug flow).
 
 Nondimensionalization: a = 1, mu = 1, top-wall speed dU = 1 (bottom at rest), time in a/dU.
-25 spheres at phi_A = 0.6 in a cell with L = H: lubrication locks the middle of the
-suspension into a plug that moves at about dU/2, with sheared layers next to the walls. The
-particle velocity profile across the gap is accumulated over the run and compared with the
-linear Couette profile. ``smoke=True``: a few steps (about a minute).
+25 spheres at phi_A = 0.6 in a cell with L = H (H = 11.4 a), lubrication with spheres and
+walls, weak repulsion (F0 = 0.01, tau = 227), sheared to t = 100 (about 9 strain units). The
+seed reports that the middle of such a cell locks into a plug moving at dU/2 with sheared layers
+at the walls; the particle velocity profile across the gap is accumulated over the run and
+compared with the linear Couette profile. Our run (README) shows layers sliding over each other
+with a profile close to linear, *not* a clear plug over 9 strain units: an open question of this
+reproduction (longer runs, other seeds, the repulsion strength). About 80 s here;
+``smoke=True``: a few steps.
 """
 
 from pathlib import Path

@@ -40,12 +40,20 @@ from .walls import PatchMesh, graded_edges, strip_mesh
 PATCH_PATCH_GAUSS = 2
 
 
-def _sphere_patch_rules():
-    gx = np.zeros((3, 6))
-    gw = np.zeros((3, 6))
-    for r, n in enumerate((2, 4, 6)):
+#: Sphere-patch quadrature: distance thresholds (in patch diagonals) below which 6, 4, 3 and 2
+#: point tensor Gauss rules are used (1 point beyond the last). Measured against a reference with
+#: 6 points everywhere (benchmarks/quadrature.py): see the README.
+SPHERE_PATCH_RULE = (3.0, 8.0, 8.0, 1e300)
+
+
+def _sphere_patch_rules(thresholds=None):
+    gx = np.zeros((5, 7))
+    gw = np.zeros((5, 7))
+    for r, n in enumerate((1, 2, 3, 4, 6)):
         x, w = np.polynomial.legendre.leggauss(n)
         gx[r, :n], gw[r, :n] = x, w
+    # row 0 (the 1-point rule: node 0, weight 2, applied in the kernel) carries the thresholds
+    gw[0, 1:5] = SPHERE_PATCH_RULE if thresholds is None else thresholds
     return gx, gw
 
 

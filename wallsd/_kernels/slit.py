@@ -154,15 +154,18 @@ def point_force_rows(xa, aa, yv, B, out):
 @njit(cache=True)
 def sphere_patch_rows(xa, aa, R, yq, L, M, gx, gw, out, scratch, y):
     """(11, 3) sum over images of the patch-averaged DBB87 rows of sphere (xa, aa) for a unit
-    point force spread over rectangle R on y = yq. ``gx, gw`` (3, 6): Gauss rules of 2, 4 and 6
-    points in rows 0, 1, 2 (padded); the rule is chosen by distance/size: 6 points within
-    3 sizes (patches split to half the distance), 4 within 8 sizes, 2 beyond (relative error of
-    that patch's contribution below ~1e-5). ``scratch`` is `pair_scratch()`, ``y`` (3,) scratch."""
+    point force spread over rectangle R on y = yq. ``gx, gw`` (5, 7): tensor Gauss rules of
+    1, 2, 3, 4 and 6 points in rows 0-4 (padded); column 6 of row 0 holds the distance
+    thresholds, in patch sizes (diagonals), t0 < t1 < t2 < t3 in gw[0, 1:5]: 6 points within t0
+    sizes (patches split to half the distance), 4 within t1, 3 within t2, 2 within t3, 1 beyond
+    (see `wallsd.slit.SPHERE_PATCH_RULE` for the values and their measured error).
+    ``scratch`` is `pair_scratch()`, ``y`` (3,) scratch."""
     B, blk, e, EF, US, EL, ES = scratch
     y[1] = yq
     lx = R[1] - R[0]
     lz = R[3] - R[2]
     size = np.hypot(lx, lz)
+    t0, t1, t2, t3 = gw[0, 1], gw[0, 2], gw[0, 3], gw[0, 4]
     for i in range(11):
         for j in range(3):
             out[i, j] = 0.0
@@ -170,8 +173,17 @@ def sphere_patch_rows(xa, aa, R, yq, L, M, gx, gw, out, scratch, y):
         cx = 0.5 * (R[0] + R[1]) + n * L
         cz = 0.5 * (R[2] + R[3])
         dist = np.sqrt((xa[0] - cx) ** 2 + (xa[1] - yq) ** 2 + (xa[2] - cz) ** 2)
-        rule = 2 if dist < 3.0 * size else (1 if dist < 8.0 * size else 0)
-        ng = 2 * (rule + 1)
+        if dist < t0 * size:
+            rule = 4
+        elif dist < t1 * size:
+            rule = 3
+        elif dist < t2 * size:
+            rule = 2
+        elif dist < t3 * size:
+            rule = 1
+        else:
+            rule = 0
+        ng = (1, 2, 3, 4, 6)[rule]
         k = 1
         while size / k > 0.5 * dist and k < 64:
             k *= 2
