@@ -8,6 +8,10 @@ the same run. Thresholds are in patch diagonals: 6 points below t0 (split to hal
 4 below t1, 3 below t2, 2 below t3, 1 beyond.
 """
 
+import os
+
+os.environ.setdefault("WALLSD_CACHE_DIR", "off")  # measure the patch-system build, not the disk cache
+
 import time
 
 import numpy as np

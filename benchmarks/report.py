@@ -24,6 +24,10 @@ far-field refresh distance and the integrator tolerance.
 
 from __future__ import annotations
 
+import os
+
+os.environ.setdefault("WALLSD_CACHE_DIR", "off")  # measure the patch-system build, not the disk cache
+
 import argparse
 import datetime as _dt
 import time

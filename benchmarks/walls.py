@@ -12,6 +12,10 @@ Run: python benchmarks/walls.py
 
 from __future__ import annotations
 
+import os
+
+os.environ.setdefault("WALLSD_CACHE_DIR", "off")  # measure the patch-system build, not the disk cache
+
 import time
 
 import numpy as np

@@ -22,6 +22,8 @@ wall forces and lubrication with walls build on this in the next steps (issue 4,
 
 from __future__ import annotations
 
+import os
+from pathlib import Path
 from dataclasses import dataclass
 from functools import cached_property, lru_cache
 
@@ -38,6 +40,33 @@ from .walls import PatchMesh, graded_edges, strip_mesh
 #: Gauss-Legendre points per direction for far patch-patch averages (sphere-patch averages pick
 #: 2, 4 or 6 points by distance, see wallsd._kernels.slit.sphere_patch_rows).
 PATCH_PATCH_GAUSS = 2
+
+
+#: Factored patch systems up to this size are cached on disk (`cache_dir`).
+CACHE_MAX_BYTES = 512 * 2**20
+
+
+def _kernel_hash() -> str:
+    import hashlib
+
+    here = Path(__file__).resolve().parent
+    h = hashlib.sha1()
+    for name in ("_kernels/patches.py", "_kernels/slit.py", "_slit_tail.py", "slit.py"):
+        h.update((here / name).read_bytes())
+    return h.hexdigest()[:12]
+
+
+_KERNEL_HASH = _kernel_hash()
+
+
+def cache_dir():
+    """Folder of the on-disk cache of factored patch systems: ``$WALLSD_CACHE_DIR``, else
+    ``$XDG_CACHE_HOME/wallsd`` or ``~/.cache/wallsd``; ``WALLSD_CACHE_DIR=off`` disables it."""
+    env = os.environ.get("WALLSD_CACHE_DIR")
+    if env is not None:
+        return None if env.strip().lower() in ("", "off", "none", "0") else Path(env)
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return Path(base) / "wallsd"
 
 
 #: Sphere-patch quadrature: distance thresholds (in patch diagonals) below which 6, 4, 3 and 2
@@ -100,9 +129,9 @@ class SlitWalls:
         return (self.images + 1) * self.cell.period > 2 * rmax
 
     @cached_property
-    def patch_system(self):
-        """The patch-patch block with the neutrality rows, factored once (it does not depend on
-        the spheres): (W_pp, LU factors of K = [[W_pp, B_p], [B_p^T, 0]], B_p)."""
+    def patch_matrix(self) -> np.ndarray:
+        """The patch-patch block W_pp (3P, 3P): Galerkin-averaged periodic Stokeslet between
+        patches (it depends only on the meshes, the period and the images)."""
         rects, ys = self.patch_arrays()
         P = len(rects)
         W = np.zeros((3 * P, 3 * P))
@@ -110,11 +139,58 @@ class SlitWalls:
         assemble_patch_patch(rects, ys, float(self.cell.period), int(self.images), g2[0], g2[1], W, 0)
         if self.tail_active:
             add_patch_patch_tail(tail_tensor(float(self.cell.period), int(self.images)), rects, ys, W)
+        return W
+
+    def _cache_key(self, kind: str) -> str:
+        """Hash of everything the factored patch system depends on: patches, period, images,
+        tail, quadrature and the kernel sources."""
+        import hashlib
+
+        rects, ys = self.patch_arrays()
+        h = hashlib.sha1()
+        for a in (rects, ys, np.array([self.cell.period, self.cell.height, self.images, self.tail_active,
+                                       PATCH_PATCH_GAUSS], float)):
+            h.update(np.ascontiguousarray(a, float).tobytes())
+        h.update(kind.encode())
+        h.update(_KERNEL_HASH.encode())
+        return h.hexdigest()[:20]
+
+    def _factored(self, kind: str, build):
+        """LU factors of a saddle matrix, from the on-disk cache when possible (`cache_dir`)."""
+        d = cache_dir()
+        path = None if d is None else d / f"patch_{kind}_{self._cache_key(kind)}.npz"
+        if path is not None and path.is_file():
+            try:
+                with np.load(path) as z:
+                    return z["lu"], z["piv"]
+            except Exception:
+                pass  # unreadable cache entry: rebuild and overwrite
+        K = build()
+        lu, piv = sla.lu_factor(K, overwrite_a=True, check_finite=False)
+        if path is not None and lu.nbytes <= CACHE_MAX_BYTES:
+            try:
+                d.mkdir(parents=True, exist_ok=True)
+                tmp = path.with_name(path.name + f".{os.getpid()}.tmp.npz")
+                np.savez(tmp, lu=lu, piv=piv)
+                os.replace(tmp, path)
+            except OSError:
+                pass  # a read-only or full cache directory only costs speed
+        return lu, piv
+
+    @cached_property
+    def patch_system(self):
+        """The patch-patch block with the neutrality rows, factored once (it does not depend on
+        the spheres): (W_pp, LU factors of K = [[W_pp, B_p], [B_p^T, 0]], B_p). The factors are
+        cached on disk keyed by a hash of the walls (`cache_dir`)."""
+        P = self.n_patches
         Bp = np.zeros((3 * P, 3))
         for c in range(3):
             Bp[c::3, c] = 1.0
-        K = np.block([[W, Bp], [Bp.T, np.zeros((3, 3))]])
-        return W, sla.lu_factor(K), Bp
+
+        def build():
+            return np.block([[self.patch_matrix, Bp], [Bp.T, np.zeros((3, 3))]])
+
+        return None, self._factored("full", build), Bp
 
     @cached_property
     def mirror_map(self):
@@ -156,17 +232,20 @@ class SlitWalls:
 
     @cached_property
     def patch_system_mirror(self):
-        """`patch_system` restricted to the even (monolayer) patch modes, with x, y neutrality."""
-        W, _, _ = self.patch_system
+        """`patch_system` restricted to the even (monolayer) patch modes, with x, y neutrality
+        (factors cached on disk like `patch_system`)."""
         T = self.mirror_basis
-        We = T.T @ W @ T
-        npch = W.shape[0]
+        npch = 3 * self.n_patches
         Bp = np.zeros((npch, 2))
         Bp[0::3, 0] = 1.0
         Bp[1::3, 1] = 1.0
         Be = T.T @ Bp
-        K = np.block([[We, Be], [Be.T, np.zeros((2, 2))]])
-        return We, sla.lu_factor(K), Be
+
+        def build():
+            We = T.T @ self.patch_matrix @ T
+            return np.block([[We, Be], [Be.T, np.zeros((2, 2))]])
+
+        return None, self._factored("mirror", build), Be
 
     def patch_arrays(self):
         """(rects (P, 4), ys (P,)): bottom patches first, then top."""
@@ -204,7 +283,7 @@ def combined_mobility(positions: np.ndarray, radii: np.ndarray, dofs: DofMap, wa
     out[:ns, :ns] = Mss
     out[:ns, ns:] = Msp
     out[ns:, :ns] = Msp.T
-    out[ns:, ns:] = walls.patch_system[0]
+    out[ns:, ns:] = walls.patch_matrix
     return out
 
 
