@@ -1,28 +1,30 @@
 """Particle-wall lubrication: each sphere near a wall gets the exact sphere-plane resistance in
-place of the far field of the patch model.
+place of the patch model's own lone-sphere far field.
 
-For sphere ``i`` and wall ``w`` with scaled gap ``eps = (h - a)/a < wall_cutoff`` (h the
-centre-to-wall distance) the correction added to ``R = M^-1 + ...`` is a one-body term in the
-sphere's velocity relative to the wall (the walls' own motion is the ambient Couette flow, so
-``U - U_inf`` etc. are the right arguments):
+For sphere ``i`` within ``wall_cutoff`` (scaled gap ``eps = (h - a)/a``, h the centre-to-wall
+distance) of one or both walls, the diagonal block of ``R = M^-1 + ...`` gets
 
-    dR_iw = R_plane(eps) - R_plane,ff(eps),   R_plane,ff = (M0 + M_Blake(h))^-1
+    dR_i = R_target - (M_ii)^-1,    R_target = R0 + sum_{walls within the cutoff} (R_plane,w - R0)
 
-``R_plane`` is the sphere-plane resistance (11 x 11, FTS, local layout of `wallsd.dofs`) built
-from the scalar functions of `wallsd.spherewall` with the tensor forms of the two-sphere
-functions (the wall plays the role of a second sphere of infinite radius, direction ``d`` from
-the sphere towards the wall); ``M0 + M_Blake`` is the far-field one-wall mobility of a lone
-sphere (`wallsd.blake`), the limit our patch walls converge to (checked in
-tests/validation/test_slit_one_sphere.py). A lone sphere near one wall is therefore exact up to
-the patch model's own far-field error (measured in the tests), and R stays symmetric.
+where ``M_ii`` is the sphere's diagonal block of the far-field (wall-corrected) grand mobility
+that R is built from -- exactly what the patch model gives a lone sphere there, including its
+discretisation error and, under multiple time stepping, its staleness -- and ``R_plane,w`` the
+sphere-plane resistance for wall w (11 x 11, FTS, local layout of `wallsd.dofs`; the arguments
+are the velocities relative to the ambient Couette flow, which moves with the walls). A lone
+sphere near a wall is therefore exactly the sphere-plane solution inside the cutoff (to the
+table's ~1e-12), R stays symmetric, and many spheres get the usual "far field + near-field
+excess" of Stokesian dynamics. What the self term loses inside the cutoff: the far wall's second
+reflection and the sphere's own periodic images (0.1-1 % of the wall correction, measured).
 
-Both sides are decomposed into the 11 scalar functions ``XA YA YB XC YC XG YG YH XM YM ZM`` (KK
-normalization); the correction is ``T(f_plane - f_ff)`` with ``T`` the linear tensor assembly.
-For the functions with an exact sphere-plane solution (`wallsd.spherewall.EXACT`) the difference
-is exact. For XG, XM, YM (ZM has no singular term) no exact sphere-plane solution is available:
-the correction adds their near-contact singular terms (the lambda -> infinity limits of the
-two-sphere lubrication forms), switched off smoothly by ``(1 - eps)^2`` at ``eps = 1``. These
-enter only the stresslets of spheres pushed towards a wall (XG) or strained next to it (XM, YM).
+``R_plane`` is assembled from the 11 scalar functions ``XA YA YB XC YC XG YG YH XM YM ZM`` (KK
+normalization) with the tensor forms of the two-sphere functions (the wall plays a second sphere
+of infinite radius, direction ``d`` from the sphere towards the wall). Seven are exact
+(`wallsd.spherewall.EXACT`). For XG, XM, YM, ZM no exact sphere-plane solution is available:
+they are the one-wall far-field value (Blake image system, `wallsd.blake`, projected onto the
+same basis) plus their near-contact singular terms (the lambda -> infinity limits of the
+two-sphere lubrication forms; ZM has none), switched off smoothly by ``(1 - eps)^2`` at
+``eps = 1``. They enter only the stresslets of spheres pushed towards a wall (XG) or strained
+next to it (XM, YM).
 
 The force of the gap acts on the wall: it is part of the spheres' force, torque and stresslet
 on the fluid, and enters the wall force through the reciprocal theorem
@@ -38,11 +40,11 @@ from ._kernels.mobility import _basis
 from .blake import one_wall_self_mobility
 from .dofs import DofMap
 from .errors import OverlapError
+from .spherewall import APPROXIMATE as _APPROXIMATE
+from .spherewall import FUNCTION_NAMES
 
-#: Order of the scalar functions (as in `wallsd.spherewall`).
-NAMES = ("XA", "YA", "YB", "XC", "YC", "XG", "YG", "YH", "XM", "YM", "ZM")
-#: Functions that get only their singular near-contact terms (see the module docstring).
-APPROXIMATE = ("XG", "XM", "YM", "ZM")
+#: Order of the scalar functions, and those without an exact sphere-plane solution.
+NAMES, APPROXIMATE = FUNCTION_NAMES, _APPROXIMATE
 
 _T_CACHE: dict = {}
 
