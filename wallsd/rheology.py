@@ -85,6 +85,28 @@ def particle_stress(scene, solution) -> np.ndarray:
     return (Pi - dip) / V
 
 
+def wall_forces_direct(scene, solution) -> np.ndarray:
+    """Excess force per period on [bottom, top] wall (2, 3) [force] as the *direct* sum of the
+    patch deviation forces (the momentum-balance route; exerted by each wall on the fluid). It is
+    the only route to the wall-normal component (the reciprocal theorem needs a normal wall motion
+    the slit does not have). Accuracy (tests/physics/test_walls_driving.py): the force-induced
+    parts agree with the reciprocal theorem to 1 %, the shear-induced part to 5 % (the far, coarse
+    patches); the sum over both walls balances the spheres' net force exactly. Costs one
+    sphere-patch coupling and a solve with the full (not mirror-halved) patch system."""
+    from .dofs import tensor_to_components
+    from .plan import make_plan
+    from .scene import Numerics
+    from .slit import patch_forces, walls_for_scene
+
+    w = walls_for_scene(scene.walls)
+    d = make_plan(scene.replace(numerics=Numerics(symmetry="none", level=scene.numerics.level))).dofs
+    S = -tensor_to_components(solution.stresslets) if solution.stresslets is not None else None
+    P = d.pack(solution.forces, solution.torques, S)
+    f = patch_forces(scene.spheres.positions, scene.spheres.radii, d, w, P).reshape(-1, 3)
+    nb = w.bottom.n_patches
+    return np.stack([f[:nb].sum(axis=0), f[nb:].sum(axis=0)])
+
+
 def observables(scene, solution) -> dict:
     """Per-configuration rheology of a Couette cell: ``shear_rate``, ``eta_wall``,
     ``eta_stresslet``, ``N1``, ``N2`` (particle normal stress differences, [force/length^2]),

@@ -178,14 +178,10 @@ def test_grand_matrices_between_walls_are_consistent():
 
 
 def direct_top_force(sc, sol):
-    from wallsd.dofs import tensor_to_components
-    from wallsd.slit import patch_forces, walls_for_scene
+    from wallsd.rheology import wall_forces_direct
 
-    w = walls_for_scene(sc.walls)
-    d = wallsd.make_plan(sc.replace(numerics=wallsd.scene.Numerics(symmetry="none"))).dofs
-    P = d.pack(sol.forces, sol.torques, -tensor_to_components(sol.stresslets))
-    f = patch_forces(sc.spheres.positions, sc.spheres.radii, d, w, P).reshape(-1, 3)
-    return f[w.bottom.n_patches:].sum(axis=0), f[:w.bottom.n_patches].sum(axis=0)
+    f = wall_forces_direct(sc, sol)
+    return f[1], f[0]
 
 
 @pytest.mark.parametrize("y,F,T", [(2.0, [1.0, 0, 0], [0, 0, 0]), (5.5, [0.5, 0, 0], [0, 0, 0.8]),
@@ -245,3 +241,17 @@ def test_wrap_never_returns_x_equal_L():
 
     p = SlitCell(8.0, 8.0).wrap(np.array([[-1e-17, 3.0, 0.0], [8.0, 3.0, 0.0]]))
     assert (p[:, 0] >= 0).all() and (p[:, 0] < 8.0).all()
+
+
+def test_direct_wall_forces_balance_the_net_force_including_the_normal_component():
+    # a sphere pushed towards the bottom wall (and along x) in a cell at rest: the walls together
+    # take the whole force (momentum balance per period), the near wall most of the normal load
+    from wallsd.rheology import wall_forces_direct
+
+    d = scene([[4.0, 2.5, 0.0]], walls={"top_velocity": [0.0, 0.0, 0.0]}).to_dict()
+    d["spheres"]["forces"] = [[0.3, -1.0, 0.0]]
+    sc = wallsd.Scene.from_dict(d)
+    sol = wallsd.solve(sc)
+    f = wall_forces_direct(sc, sol)
+    assert np.allclose(f.sum(axis=0), -sol.forces[0], atol=1e-8)
+    assert f[0, 1] > 0.6 and f[1, 1] > 0  # both walls push the fluid back up, the near (bottom) one most
