@@ -167,6 +167,23 @@ def dynamic(quick):
                        "solves": o["solves"]})
     ROWS[f"far-field refresh (dynamic, tolerance 1e-3; reference run {ref['s']:.0f} s: refresh 0, tolerance 1e-5)"] = rows_r
     ROWS["integrator tolerance (dynamic, refresh 0.1 a)"] = rows_t
+    presets(run, ref)
+
+
+def presets(run, ref):
+    """Each preset on the dynamic case (its patch, image, refresh and tolerance knobs; the
+    reference keeps patch edge 1 a, so finer presets also differ from it by their walls)."""
+    from wallsd.scene import PRESETS
+
+    rows = []
+    for name, knobs in PRESETS.items():
+        w, n, r = knobs["walls"], knobs["numerics"], knobs["run"]
+        o = run(patch_size=w["patch_size"], patch_growth=w["patch_growth"], images=w["images"],
+                far_field_refresh=n["far_field_refresh"], tolerance=r["tolerance"])
+        rows.append({"preset": name, "err eta_r": abs(o["eta"] / ref["eta"] - 1), "err N1": abs(o["N1"] - ref["N1"]),
+                     "err profile": float(np.nanmax(np.abs(o["profile"] - ref["profile"]))), "run s": o["s"],
+                     "solves": o["solves"]})
+    ROWS["presets (dynamic case; reference as above)"] = rows
 
 
 def _fmt(v):
@@ -177,10 +194,16 @@ def _fmt(v):
     return str(v)
 
 
-def write(out: Path):
+def write(out: Path, append: bool = False):
     out.mkdir(parents=True, exist_ok=True)
     lines = [f"# wallsd: error against run time ({_dt.date.today().isoformat()}, `benchmarks/report.py`)", ""]
-    for k, (title, rows) in enumerate(ROWS.items()):
+    k0 = 0
+    if append and (out / "report.md").is_file():  # keep the static sections of an earlier full run
+        old = (out / "report.md").read_text().split("\n## ")
+        keep = [sec for sec in old[1:] if not sec.startswith(("far-field refresh", "integrator tolerance", "presets"))]
+        lines = [old[0].rstrip(), ""] + ["## " + sec.rstrip() + "\n" for sec in keep]
+        k0 = len(keep)
+    for k, (title, rows) in enumerate(ROWS.items(), start=k0):
         cols = list(rows[0])
         lines += [f"## {title}", "", "| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
         lines += ["| " + " | ".join(_fmt(r[c]) for c in cols) + " |" for r in rows]
@@ -212,14 +235,16 @@ def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--quick", action="store_true", help="fewer settings (a few minutes)")
     p.add_argument("--out", default="docs/report")
+    p.add_argument("--dynamic-only", action="store_true", help="only the dynamic part (tables replaced in the report)")
     a = p.parse_args(argv)
     t0 = time.perf_counter()
-    static_patches(a.quick)
-    static_one_wall()
-    static_images(a.quick)
-    static_cutoff()
+    if not a.dynamic_only:
+        static_patches(a.quick)
+        static_one_wall()
+        static_images(a.quick)
+        static_cutoff()
     dynamic(a.quick)
-    write(Path(a.out))
+    write(Path(a.out), append=a.dynamic_only)
     print(f"report written to {a.out}/report.md in {time.perf_counter() - t0:.0f} s")
 
 

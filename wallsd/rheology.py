@@ -85,14 +85,10 @@ def particle_stress(scene, solution) -> np.ndarray:
     return (Pi - dip) / V
 
 
-def wall_forces_direct(scene, solution) -> np.ndarray:
-    """Excess force per period on [bottom, top] wall (2, 3) [force] as the *direct* sum of the
-    patch deviation forces (the momentum-balance route; exerted by each wall on the fluid). It is
-    the only route to the wall-normal component (the reciprocal theorem needs a normal wall motion
-    the slit does not have). Accuracy (tests/physics/test_walls_driving.py): the force-induced
-    parts agree with the reciprocal theorem to 1 %, the shear-induced part to 5 % (the far, coarse
-    patches); the sum over both walls balances the spheres' net force exactly. Costs one
-    sphere-patch coupling and a solve with the full (not mirror-halved) patch system."""
+def wall_patch_forces(scene, solution) -> np.ndarray:
+    """Deviation forces (P, 3) [force] each wall patch exerts on the fluid (bottom patches first,
+    then top), beyond the uniform particle-free Couette traction; their sums per wall are
+    `wall_forces_direct`."""
     from .dofs import tensor_to_components
     from .plan import make_plan
     from .scene import Numerics
@@ -102,8 +98,21 @@ def wall_forces_direct(scene, solution) -> np.ndarray:
     d = make_plan(scene.replace(numerics=Numerics(symmetry="none", level=scene.numerics.level))).dofs
     S = -tensor_to_components(solution.stresslets) if solution.stresslets is not None else None
     P = d.pack(solution.forces, solution.torques, S)
-    f = patch_forces(scene.spheres.positions, scene.spheres.radii, d, w, P).reshape(-1, 3)
-    nb = w.bottom.n_patches
+    return patch_forces(scene.spheres.positions, scene.spheres.radii, d, w, P).reshape(-1, 3)
+
+
+def wall_forces_direct(scene, solution) -> np.ndarray:
+    """Excess force per period on [bottom, top] wall (2, 3) [force] as the *direct* sum of the
+    patch deviation forces (the momentum-balance route; exerted by each wall on the fluid). It is
+    the only route to the wall-normal component (the reciprocal theorem needs a normal wall motion
+    the slit does not have). Accuracy (tests/physics/test_walls_driving.py): the force-induced
+    parts agree with the reciprocal theorem to 1 %, the shear-induced part to 5 % (the far, coarse
+    patches); the sum over both walls balances the spheres' net force exactly. Costs one
+    sphere-patch coupling and a solve with the full (not mirror-halved) patch system."""
+    from .slit import walls_for_scene
+
+    f = wall_patch_forces(scene, solution)
+    nb = walls_for_scene(scene.walls).bottom.n_patches
     return np.stack([f[:nb].sum(axis=0), f[nb:].sum(axis=0)])
 
 

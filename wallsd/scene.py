@@ -394,6 +394,8 @@ class Run:
     tolerance : float [length], "rk2": largest accepted local error of any sphere per step
     duration : float or None [time], stop at this time (the last step is shortened to land on it)
         instead of after ``steps`` steps
+    wall_tractions : bool, also write the patch forces of both walls per frame (the direct route,
+        one extra patch solve per frame; shown by ``wallsd vtk`` as the wall traction)
     """
 
     dt: float = 0.05
@@ -403,9 +405,12 @@ class Run:
     integrator: str = "rk2"
     tolerance: float = 1e-3
     duration: float | None = None
+    wall_tractions: bool = False
 
     def __post_init__(self):
         _number(self.dt, "[run] dt", positive=True)
+        if not isinstance(self.wall_tractions, bool):
+            raise SceneError(f"[run] wall_tractions: expected true or false, got {self.wall_tractions!r}")
         _choice(self.integrator, ("rk2", "euler"), "[run] integrator")
         _number(self.tolerance, "[run] tolerance", positive=True)
         if self.duration is not None:

@@ -10,6 +10,9 @@ Layout::
     /frames/positions     (T, N, 3)     [length]
     /frames/velocities    (T, N, 3)     [velocity]
     /frames/angular_velocities (T, N, 3) [1/time]
+    /frames/forces, torques (T, N, 3) [force], [force length]  exerted by each sphere on the fluid
+    /frames/wall_patch_forces (T, P, 3) [force]  patch deviation forces, bottom then top
+                          ([run] wall_tractions = true only)
     /frames/stresslets    (T, N, 3, 3)  [force length]   (FTS level only)
     /frames/wall_forces   (T, 2, 3)     [force]  excess per period, bottom/top (walls only)
     /frames/wall_velocities (T, 2, 3)   [velocity] bottom/top (walls only)
@@ -133,8 +136,14 @@ class H5Writer:
         g = self.f.create_group("frames")
         g.create_dataset("time", (0,), maxshape=(None,), dtype="f8", chunks=(256,))
         g.create_dataset("step", (0,), maxshape=(None,), dtype="i8", chunks=(256,))
-        for name in ("positions", "velocities", "angular_velocities"):
+        for name in ("positions", "velocities", "angular_velocities", "forces", "torques"):
             g.create_dataset(name, (0, n, 3), maxshape=(None, n, 3), dtype="f8", chunks=(1, n, 3))
+        if scene.walls is not None and scene.run.wall_tractions:
+            from ..slit import walls_for_scene
+
+            npch = walls_for_scene(scene.walls).n_patches
+            g.create_dataset("wall_patch_forces", (0, npch, 3), maxshape=(None, npch, 3), dtype="f8",
+                             chunks=(1, npch, 3))
         if self.has_s:
             g.create_dataset("stresslets", (0, n, 3, 3), maxshape=(None, n, 3, 3), dtype="f8", chunks=(1, n, 3, 3))
         if scene.walls is not None:
@@ -165,6 +174,12 @@ class H5Writer:
         g["positions"][t] = state.positions
         g["velocities"][t] = solution.velocities
         g["angular_velocities"][t] = solution.angular_velocities
+        g["forces"][t] = solution.forces
+        g["torques"][t] = solution.torques
+        if "wall_patch_forces" in g:
+            from ..rheology import wall_patch_forces
+
+            g["wall_patch_forces"][t] = wall_patch_forces(self.scene.with_positions(state.positions), solution)
         if self.has_s:
             g["stresslets"][t] = solution.stresslets
         if "wall_forces" in g:

@@ -6,7 +6,8 @@
     OUT/NAME_spheres_00000.vtu        per written frame: the spheres as points (vertex cells)
     OUT/NAME_wall_bottom.vtu          the wall patch meshes at y = 0 and y = H, written once
     OUT/NAME_wall_top.vtu             (or once per frame, NAME_wall_top_00000.vtu, when the
-                                      wall velocities change during the run: set-force driving)
+                                      wall velocities change during the run, set-force driving,
+                                      or when the run file has the patch forces)
 
 Sphere files (written with pyvista), point data per sphere:
 
@@ -24,8 +25,10 @@ between walls, ``wall_velocities`` (6,) and ``wall_forces`` (6,) = bottom (x, y,
 multi-component arrays containing NaN, and the wall-normal force is NaN until it is computed).
 
 Wall files (written with meshio, the meshes of `wallsd.slit.walls_for_scene`) carry cell data
-``wall_velocity`` (P, 3) [velocity] (uniform over a wall), ``patch_area`` (P,) [length^2] and
-``wall`` (P,) int (0 bottom, 1 top).
+``wall_velocity`` (P, 3) [velocity] (uniform over a wall), ``patch_area`` (P,) [length^2],
+``wall`` (P,) int (0 bottom, 1 top) and, for runs with ``[run] wall_tractions = true``,
+``traction`` (P, 3) [force/length^2]: the traction each patch exerts on the fluid (the uniform
+Couette traction plus the patch's deviation force over its area).
 
 `sphere_glyphs` builds the true-size sphere surfaces (a pyvista PolyData) that `wallsd.render`
 draws.
@@ -83,6 +86,9 @@ class RunFrames:
     wall_velocities: np.ndarray | None
     observables: dict | None = None
     attrs: dict | None = None
+    forces: np.ndarray | None = None
+    torques: np.ndarray | None = None
+    wall_patch_forces: np.ndarray | None = None
 
     @property
     def scene(self):
@@ -163,6 +169,9 @@ def read_run(run_path) -> RunFrames:
             wall_forces=opt("wall_forces"),
             wall_velocities=opt("wall_velocities"),
             observables={k: np.array(g[k], float) for k in OBSERVABLES if k in g} or None,
+            forces=opt("forces"),
+            torques=opt("torques"),
+            wall_patch_forces=opt("wall_patch_forces"),
             attrs={k: (v if isinstance(v, (int, float)) else str(v)) for k, v in f.attrs.items()},
         )
 
@@ -328,20 +337,33 @@ def _sphere_grid(run: RunFrames, t: int, cluster):
     return grid
 
 
-def _wall_mesh(mesh, which: int, velocity):
+def _wall_mesh(mesh, which: int, velocity, traction=None):
     import meshio
 
     p = mesh.n_patches
     v = np.zeros(3) if velocity is None else np.asarray(velocity, float)
-    return meshio.Mesh(
-        np.asarray(mesh.points, float),
-        [(mesh.cell_type, np.asarray(mesh.cells, np.int64))],
-        cell_data={
-            "wall_velocity": [np.tile(v, (p, 1))],
-            "patch_area": [np.asarray(mesh.areas, float)],
-            "wall": [np.full(p, which, dtype=np.int64)],
-        },
-    )
+    cd = {
+        "wall_velocity": [np.tile(v, (p, 1))],
+        "patch_area": [np.asarray(mesh.areas, float)],
+        "wall": [np.full(p, which, dtype=np.int64)],
+    }
+    if traction is not None:
+        cd["traction"] = [np.asarray(traction, float)]
+    return meshio.Mesh(np.asarray(mesh.points, float), [(mesh.cell_type, np.asarray(mesh.cells, np.int64))],
+                       cell_data=cd)
+
+
+def _tractions(run, t, walls):
+    """(bottom, top) traction (P_w, 3) [force/length^2] the walls exert on the fluid at frame t:
+    the uniform particle-free Couette traction plus each patch's deviation force / area; or
+    (None, None) when the run file has no patch forces."""
+    if run.wall_patch_forces is None:
+        return None, None
+    f = run.wall_patch_forces[t]
+    nb = walls[0].n_patches
+    wv = run.wall_velocities[t] if run.wall_velocities is not None else np.zeros((2, 3))
+    tau = (wv[1] - wv[0]) / run.height  # mu dU/H: +tau on the fluid at the top, -tau at the bottom
+    return (f[:nb] / np.asarray(walls[0].areas)[:, None] - tau, f[nb:] / np.asarray(walls[1].areas)[:, None] + tau)
 
 
 def write_pvd(path, entries) -> Path:
@@ -402,6 +424,7 @@ def write_vtk(run_path, out_dir, *, every: int = 1, frames=None, clusters=None, 
     if walls is not None:
         wv = run.wall_velocities
         per_frame_walls = wv is not None and len(idx) > 1 and not np.array_equal(wv[idx], np.broadcast_to(wv[idx[0]], wv[idx].shape))
+        per_frame_walls = per_frame_walls or run.wall_patch_forces is not None
         if not per_frame_walls:
             static_walls = []
             for which, (mesh, label) in enumerate(zip(walls, ("bottom", "top"))):
@@ -417,8 +440,9 @@ def write_vtk(run_path, out_dir, *, every: int = 1, frames=None, clusters=None, 
         if static_walls is not None:
             entries.extend((time, part, f, nm) for part, f, nm in static_walls)
         elif per_frame_walls:
+            trac = _tractions(run, t, walls)
             for which, (mesh, label) in enumerate(zip(walls, ("bottom", "top"))):
                 wname = f"{stem}_wall_{label}_{t:05d}.vtu"
-                _wall_mesh(mesh, which, run.wall_velocities[t, which]).write(str(out / wname))
+                _wall_mesh(mesh, which, run.wall_velocities[t, which], trac[which]).write(str(out / wname))
                 entries.append((time, 1 + which, wname, f"wall_{label}"))
     return write_pvd(out / f"{stem}.pvd", entries)
