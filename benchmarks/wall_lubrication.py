@@ -1,9 +1,12 @@
 """Particle-wall lubrication: a lone sphere near the bottom wall, every mode, against the exact
 sphere-plane resistance, for gaps from 1e-6 a to 30 a, with run times.
 
-Inside the wall cutoff (gap < 2 a) the engine replaces the patch model's own lone-sphere far
+Up to half the wall cutoff (gap < 1 a) the engine replaces the patch model's own lone-sphere far
 field by the exact resistance, so the error there is the table's (~1e-12, tools/sphere_wall);
-beyond it the patch walls alone give the far field, and the error is theirs. The exact values
+between 1 a and the cutoff 2 a the cell's own far-field extras are blended back in; beyond it
+the patch walls alone give the far field. In these periodic two-wall cells the "error" against
+the one-wall solution beyond the cutoff is mostly physics the one-wall solution lacks: the
+periodic images (a mean flow, ~h/L for the parallel modes) and the far wall (normal modes). The exact values
 are the sphere-plane functions of `wallsd.spherewall` (validated against Brenner, Jeffery,
 O'Neill, Dean & O'Neill and GCB in tests/validation/test_sphere_wall_functions.py). Cells:
 H = max(40, 4 h), L = H / 2, patch edge H / 40 (so the cell is wide compared with the gap; the

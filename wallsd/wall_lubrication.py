@@ -11,10 +11,16 @@ that R is built from -- exactly what the patch model gives a lone sphere there, 
 discretisation error and, under multiple time stepping, its staleness -- and ``R_plane,w`` the
 sphere-plane resistance for wall w (11 x 11, FTS, local layout of `wallsd.dofs`; the arguments
 are the velocities relative to the ambient Couette flow, which moves with the walls). A lone
-sphere near a wall is therefore exactly the sphere-plane solution inside the cutoff (to the
-table's ~1e-12), R stays symmetric, and many spheres get the usual "far field + near-field
-excess" of Stokesian dynamics. What the self term loses inside the cutoff: the far wall's second
-reflection and the sphere's own periodic images (0.1-1 % of the wall correction, measured).
+sphere near a wall is therefore exactly the sphere-plane solution for gaps up to half the
+cutoff (to the table's ~1e-12), R stays symmetric, and many spheres get the usual "far field +
+near-field excess" of Stokesian dynamics. The self term there leaves out what the cell adds to
+one wall: the far wall's second reflection and the sphere's own periodic images (2 % of the
+parallel resistance at the cutoff in the classic cell, L = H = 19.6 a). So that this does not
+appear as a jump when a sphere crosses the cutoff, the cell's extras ``(M_ii)^-1 -
+R_target,Blake`` (the model's lone-sphere far field minus the one-wall far field
+``(M0 + M_Blake)^-1``, `wallsd.blake`) are blended back in between half the cutoff and the
+cutoff (`blend`); at the cutoff the correction is then ``R_plane - R_Blake``, ~1e-3 of the
+resistance.
 
 ``R_plane`` is assembled from the 11 scalar functions ``XA YA YB XC YC XG YG YH XM YM ZM`` (KK
 normalization) with the tensor forms of the two-sphere functions (the wall plays a second sphere
@@ -151,15 +157,29 @@ def isolated_resistance(a: float) -> np.ndarray:
     return np.diag(np.r_[np.full(3, 6 * np.pi * a), np.full(3, 8 * np.pi * a**3), np.full(5, 20 / 3 * np.pi * a**3)])
 
 
-def target_resistance(a: float, gaps, walls_in) -> np.ndarray:
+def target_resistance(a: float, gaps, walls_in, *, far_field: bool = False) -> np.ndarray:
     """The near-wall self resistance (11, 11) a sphere is given: the exact one-wall resistance
-    of each wall within the cutoff, superposed, ``R0 + sum_w (R_w - R0)``."""
+    of each wall within the cutoff, superposed, ``R0 + sum_w (R_w - R0)``; with ``far_field`` the
+    same superposition of the one-wall far fields ``(M0 + M_Blake)^-1``."""
     R0 = isolated_resistance(a)
     R = R0.copy()
     for w in walls_in:
         d = np.array([0.0, -1.0, 0.0]) if w == 0 else np.array([0.0, 1.0, 0.0])
-        R += plane_resistance(a, float(gaps[w]), d) - R0
+        if far_field:
+            Rw = np.linalg.inv(one_wall_self_mobility(a, a * (1.0 + float(gaps[w])), -d))
+            R += 0.5 * (Rw + Rw.T) - R0
+        else:
+            R += plane_resistance(a, float(gaps[w]), d) - R0
     return R
+
+
+def blend(eps, cutoff: float):
+    """Weight of the cell's own far-field extras in the near-wall self term: 0 for gaps up to
+    half the cutoff (the lone sphere is exactly the sphere-plane solution there), rising smoothly
+    (3 t^2 - 2 t^3) to 1 at the cutoff, where the correction then differs from the far field alone
+    only by ``R_plane - R_Blake`` (~1e-3 of the resistance at the default cutoff)."""
+    t = np.clip((np.asarray(eps, float) - 0.5 * cutoff) / (0.5 * cutoff), 0.0, 1.0)
+    return t * t * (3.0 - 2.0 * t)
 
 
 def near_wall_items(scene, cutoff: float):
@@ -182,9 +202,14 @@ def near_wall_items(scene, cutoff: float):
 
 def wall_correction(scene, dofs: DofMap, M: np.ndarray) -> np.ndarray:
     """Dense (n, n) particle-wall corrections of a scene between walls, laid out by ``dofs``:
-    for each sphere within the cutoff of a wall, ``R_target - (M_ii)^-1`` in its diagonal block,
-    where ``M`` is the far-field (wall-corrected) grand mobility the resistance is built from and
-    ``M_ii`` its diagonal block: the patch model's own lone-sphere far field (module docstring)."""
+    for each sphere within the cutoff of a wall, in its diagonal block,
+
+        R_target - (M_ii)^-1 + w(eps) [ (M_ii)^-1 - R_target,Blake ]
+
+    where ``M`` is the far-field (wall-corrected) grand mobility the resistance is built from,
+    ``M_ii`` its diagonal block (the patch model's own lone-sphere far field), ``R_target,Blake``
+    the same superposition of one-wall far fields, and ``w`` the `blend` weight of the smallest
+    gap (module docstring)."""
     n = dofs.size
     R = np.zeros((n, n))
     ii, ww, eps = near_wall_items(scene, float(scene.lubrication.wall_cutoff))
@@ -195,11 +220,18 @@ def wall_correction(scene, dofs: DofMap, M: np.ndarray) -> np.ndarray:
     H = float(scene.walls.height)
     sel = np.asarray(dofs.local)
     m = dofs.per_sphere
+    cutoff = float(scene.lubrication.wall_cutoff)
     for i in np.unique(ii):
         walls_in = ww[ii == i]
         gaps = np.array([x[i, 1] - a[i], H - x[i, 1] - a[i]]) / a[i]
         Rt = target_resistance(float(a[i]), gaps, walls_in)[np.ix_(sel, sel)]
         blk = slice(i * m, (i + 1) * m)
         Mi = M[blk, blk]
-        R[blk, blk] += Rt - np.linalg.inv(0.5 * (Mi + Mi.T))
+        Rm = np.linalg.inv(0.5 * (Mi + Mi.T))
+        dR = Rt - Rm
+        w = float(blend(gaps[walls_in].min(), cutoff))
+        if w > 0:
+            Rb = target_resistance(float(a[i]), gaps, walls_in, far_field=True)[np.ix_(sel, sel)]
+            dR += w * (Rm - Rb)
+        R[blk, blk] += dR
     return 0.5 * (R + R.T)

@@ -7,6 +7,8 @@ References:
   notes) gives at h/a = 1.5431: U/(gamma h) = 0.92187, a Omega_y/gamma = 0.46186 (paper axes;
   wallsd's Omega_z is minus that), and at h/a = 10.0677: U/(gamma h) = 0.999696 (far field
   1 - (5/16)(a/h)^3 = 0.999694).
+* inside half the wall cutoff the lone sphere is exactly the table's sphere-plane resistance;
+  between half the cutoff and the cutoff the cell's far-field extras are blended in;
 * the table of `wallsd.spherewall` itself is checked against Brenner's, Jeffery's, O'Neill's
   and GCB's solutions in tests/validation/test_sphere_wall_functions.py; here the question is
   whether the engine reproduces it for a lone sphere.
@@ -31,7 +33,7 @@ def _scene(positions, H, L, radii=1.0, top=(0.0, 0.0, 0.0), symmetry="none", **e
     return wallsd.Scene.from_dict(d)
 
 
-@pytest.mark.parametrize("eps", [1e-8, 1e-6, 1e-3, 0.05, 0.5, 1.5])
+@pytest.mark.parametrize("eps", [1e-8, 1e-6, 1e-3, 0.05, 0.5, 1.0])
 def test_lone_sphere_near_a_wall_is_the_exact_sphere_plane_resistance(eps):
     H, L = 20.0, 16.0
     sc = _scene([[5.0, 1.0 + eps, 0.0]], H, L)
@@ -47,6 +49,19 @@ def test_lone_sphere_near_a_wall_is_the_exact_sphere_plane_resistance(eps):
     assert len(exact) == 7
     assert np.abs(R - R.T).max() <= 1e-12 * np.abs(R).max()
     assert np.linalg.eigvalsh(R).min() > 0
+
+
+def test_no_jump_where_the_wall_correction_ends():
+    # between half the cutoff and the cutoff the cell's own far-field extras are blended back in
+    # (wallsd.wall_lubrication.blend): crossing the cutoff (gap 2 a) changes the parallel
+    # resistance by no more than its smooth variation (without the blend: 2 % here)
+    H = L = 19.6
+    out = []
+    for eps in (1.98, 1.99, 2.01, 2.02):
+        R = wallsd.grand_resistance(_scene([[L / 2, 1 + eps, 0.0]], H, L)).matrix
+        out.append(R[0, 0])
+    slope = out[1] - out[0]
+    assert abs(out[2] - out[1]) < 3 * abs(2 * slope) + 2e-3 * out[1]
 
 
 def test_top_wall_mirrors_bottom_wall():
