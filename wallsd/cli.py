@@ -37,7 +37,7 @@ def _scene(path, overrides=None):
 
 def _cmd_run(args) -> int:
     from .integrate import State
-    from .io.hdf5 import H5Writer, read_scene_dict, read_state
+    from .io.hdf5 import H5Writer, read_scene_dict, read_state, resume_key
     from .simulation import ProgressWriter, Simulation
 
     scene = _scene(args.scene, args.set)
@@ -52,14 +52,7 @@ def _cmd_run(args) -> int:
     if args.resume:
         if not out.is_file():
             raise SceneError(f"--resume: output file {str(out)!r} does not exist; run without --resume first")
-        stored = read_scene_dict(out)
-        mine = json.loads(json.dumps(scene.to_dict()))
-        for d in (stored, mine):  # what may differ between the run and its resumption
-            d.pop("name", None)
-            d.get("run", {}).pop("steps", None)
-            d.get("run", {}).pop("duration", None)
-            d.get("run", {}).pop("output", None)
-        if stored != mine:
+        if resume_key(read_scene_dict(out)) != resume_key(scene.to_dict()):
             raise SceneError(
                 f"--resume: {str(out)!r} was written by a different scene; resume with the same "
                 "scene (only [run] steps, the output path and the name may change) or write to a new --output"

@@ -24,6 +24,14 @@ STALL_FRACTION = 1e-3
 STALL_STEPS = 500
 
 
+def finished(run, time: float, step: int, target: int | None = None) -> bool:
+    """The stopping rule of a run's ``[run]`` settings: ``duration`` reached (to round-off), else
+    ``target`` (default ``run.steps``) steps done."""
+    if run.duration is not None:
+        return time >= run.duration * (1 - 1e-12)
+    return step >= (run.steps if target is None else target)
+
+
 class ProgressWriter:
     """A one-line progress bar on a stream (the CLI's stderr), refreshed at most every 0.2 s."""
 
@@ -108,10 +116,7 @@ class Simulation:
         return solve(self.scene.with_positions(positions), far=self.far)
 
     def _done(self, target) -> bool:
-        d = self.scene.run.duration
-        if d is not None:
-            return self.state.time >= d * (1 - 1e-12)
-        return self.state.step >= target
+        return finished(self.scene.run, self.state.time, self.state.step, target)
 
     def run(self, steps: int | None = None) -> State:
         """Advance ``steps`` steps (default: the scene's ``[run] steps`` minus those done, or up

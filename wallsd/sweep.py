@@ -535,27 +535,12 @@ def member_scene(spec: dict):
     return Scene.from_dict(d)
 
 
-def _comparable(scene_dict: dict) -> dict:
-    """What must agree between a run file and the scene that would resume it (`wallsd run --resume`)."""
-    d = json.loads(json.dumps(scene_dict))
-    d.pop("name", None)
-    for k in ("steps", "duration", "output"):
-        d.get("run", {}).pop(k, None)
-    return d
-
-
-def _reached_end(run, time: float, step: int) -> bool:
-    """`Simulation`'s stopping rule for a run's [run] settings."""
-    if run.duration is not None:
-        return time >= run.duration * (1 - 1e-12)
-    return step >= run.steps
-
-
 def file_status(scene, path) -> tuple[str, Any, str]:
     """What to do with a member's file: ("new" | "done" | "resume" | "restart", State or None, why)."""
     import h5py
 
-    from .io.hdf5 import read_scene_dict, read_state
+    from .io.hdf5 import read_scene_dict, read_state, resume_key
+    from .simulation import finished
 
     path = Path(path)
     if not path.exists():
@@ -568,9 +553,9 @@ def file_status(scene, path) -> tuple[str, Any, str]:
             last = int(steps[steps.shape[0] - 1]) if steps.shape[0] else -1
     except Exception as exc:  # unreadable, truncated or foreign file: run again
         return "restart", None, f"unreadable run file ({type(exc).__name__})"
-    if _comparable(stored) != _comparable(scene.to_dict()):
+    if resume_key(stored) != resume_key(scene.to_dict()):
         return "restart", None, "the file was written by a different scene"
-    if _reached_end(scene.run, state.time, state.step) and (last == state.step or state.step % scene.run.output_every):
+    if finished(scene.run, state.time, state.step) and (last == state.step or state.step % scene.run.output_every):
         return "done", state, ""
     return "resume", state, ""
 

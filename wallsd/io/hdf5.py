@@ -248,6 +248,16 @@ def read_state(path):
                      None if not np.isfinite(dt) else dt, far)
 
 
+def resume_key(scene_dict: dict) -> dict:
+    """What must agree between a run file's stored scene and the scene that resumes it: all but
+    the name, ``[run] steps``, ``duration`` and ``output`` (`wallsd run --resume`, sweeps)."""
+    d = json.loads(json.dumps(scene_dict))
+    d.pop("name", None)
+    for k in ("steps", "duration", "output"):
+        d.get("run", {}).pop(k, None)
+    return d
+
+
 def read_scene_dict(path) -> dict:
     """The scene stored in a run file, as a dict."""
     with _open_run_file(path) as f:
