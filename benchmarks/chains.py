@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import time
 
-import numpy as np
 
 import wallsd
 from wallsd.chains import (chain_axial_scene, chain_strain_scene, sbt_axial_velocity,

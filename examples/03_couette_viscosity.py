@@ -12,7 +12,6 @@ to wall are marked (the bursts of the seed's figure). The run file goes to
 
 from pathlib import Path
 
-import numpy as np
 
 from wallsd.experiments import couette_cell, shear
 

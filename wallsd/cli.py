@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import json
 import logging
 import sys
 import time
@@ -36,7 +35,6 @@ def _scene(path, overrides=None):
 
 
 def _cmd_run(args) -> int:
-    from .integrate import State
     from .io.hdf5 import H5Writer, read_scene_dict, read_state, resume_key
     from .simulation import ProgressWriter, Simulation
 
@@ -248,7 +246,6 @@ def _cmd_vtk(args) -> int:
 
 
 def _cmd_report(args) -> int:
-    import h5py
     import numpy as np
 
     from .io.hdf5 import OBSERVABLES, _open_run_file

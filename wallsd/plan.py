@@ -8,7 +8,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numpy as np
 
 from .dofs import DofMap
 from .scene import Scene, is_monolayer

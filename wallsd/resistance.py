@@ -28,7 +28,7 @@ import numpy as np
 import scipy.linalg as sla
 
 from .dofs import DofMap, components_to_tensor, tensor_to_components
-from .errors import SceneError, SolverError
+from .errors import SolverError
 from .forces import repulsion_forces, wall_repulsion_forces
 from .mobility import GrandMatrix, mobility_matrix
 from .plan import Plan, make_plan

@@ -332,7 +332,6 @@ def wall_corrected_mobility(positions: np.ndarray, radii: np.ndarray, dofs: DofM
     """The spheres' grand mobility with the walls eliminated (patches and the neutrality
     multiplier), laid out by ``dofs``; symmetric. The patch system is factored once per walls."""
     Mss, Msp = sphere_patch_coupling(positions, radii, dofs, walls)
-    ns = dofs.size
     if dofs.symmetry == "monolayer" and walls.mirror_map is not None:
         # even patch modes only (half the wall unknowns), x and y neutrality
         _, lu, _ = walls.patch_system_mirror

@@ -1,7 +1,6 @@
 """Multiple time stepping: the far-field cache (wallsd.resistance.FarFieldCache)."""
 
 import numpy as np
-import pytest
 
 import wallsd
 from wallsd.resistance import FarFieldCache
