@@ -883,7 +883,7 @@ def default_scene() -> Scene:
     edge 1.0 a growing by 1.4 out to |z| = 2H, images |n| <= 2; Heun steps dt <= 1 (tolerance
     1e-3 a) to t = 200 with the far field refreshed every 0.1 a of relative motion (multiple
     time stepping: measured to cost < 1e-4 a in the positions, benchmarks/couette.py).
-    About 1.5 minutes on a 2-core machine.
+    About 2.5 minutes on a 2-core machine (measured 2026-12-15: 478 steps, 150 s).
     """
     from .experiments import couette_cell
 
