@@ -58,6 +58,11 @@ def near_pairs(positions: np.ndarray, radii: np.ndarray, max_gap: float, period:
     return i[keep], j[keep], rvec[keep], r[keep], xi[keep]
 
 
+def repulsion_law(xi, F0: float, tau: float):
+    """Magnitude ``F0 tau exp(-tau xi) / (1 - exp(-tau xi))`` [force] at scaled gap ``xi`` > 0."""
+    return F0 * tau * np.exp(-tau * xi) / (-np.expm1(-tau * xi))
+
+
 def repulsion_pairs(positions: np.ndarray, radii: np.ndarray, F0: float, tau: float,
                     period: float | None = None):
     """The repulsive pair forces: (i, j, rvec, fj), ``fj`` (P, 3) [force] the force on sphere j
@@ -72,8 +77,7 @@ def repulsion_pairs(positions: np.ndarray, radii: np.ndarray, F0: float, tau: fl
             f"spheres {i[k]} and {j[k]} overlap or touch: scaled gap {xi[k]:.3g}; the repulsive "
             f"force is infinite there; reduce the time step"
         )
-    mag = F0 * tau * np.exp(-tau * xi) / (-np.expm1(-tau * xi))
-    fj = (mag / r)[:, None] * rvec  # pushes j away from i
+    fj = (repulsion_law(xi, F0, tau) / r)[:, None] * rvec  # pushes j away from i
     return i, j, rvec, fj
 
 
@@ -108,8 +112,7 @@ def wall_repulsion_forces(positions: np.ndarray, radii: np.ndarray, height: floa
     def law(xi):
         out = np.zeros_like(xi)
         near = tau * xi < REPULSION_RANGE
-        x = xi[near]
-        out[near] = F0 * tau * np.exp(-tau * x) / (-np.expm1(-tau * x))
+        out[near] = repulsion_law(xi[near], F0, tau)
         return out
 
     fb, ft = law(gb), -law(gt)

@@ -842,6 +842,19 @@ def apply_overrides(d: dict, overrides) -> dict:
     return d
 
 
+def read_toml(path: str | Path, what: str) -> dict:
+    """The TOML file ``path`` as a dict; SceneError naming the ``what`` file ("scene", "sweep")
+    when it is missing or not valid UTF-8 TOML."""
+    p = Path(path)
+    if not p.is_file():
+        raise SceneError(f"{what} file {str(p)!r} not found; give the path to a .toml {what} file")
+    try:
+        with p.open("rb") as fh:
+            return tomllib.load(fh)
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+        raise SceneError(f"{what} file {str(p)!r} is not valid TOML (UTF-8 text): {exc}") from None
+
+
 def load_scene(path: str | Path, overrides=None) -> Scene:
     """Read a scene from a TOML file (layout in this module's docstring), with optional
     ``"table.key=value"`` overrides (`apply_overrides`).
@@ -852,13 +865,7 @@ def load_scene(path: str | Path, overrides=None) -> Scene:
         file missing or not valid TOML, unknown keys, bad values.
     """
     p = Path(path)
-    if not p.is_file():
-        raise SceneError(f"scene file {str(p)!r} not found; give the path to a .toml scene file")
-    try:
-        with p.open("rb") as fh:
-            d = tomllib.load(fh)
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
-        raise SceneError(f"scene file {str(p)!r} is not valid TOML (UTF-8 text): {exc}") from None
+    d = read_toml(p, "scene")
     w = d.get("walls")
     if isinstance(w, dict):
         for key in ("bottom_mesh", "top_mesh"):

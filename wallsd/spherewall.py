@@ -50,12 +50,11 @@ Exact and approximate functions
 """
 from __future__ import annotations
 
-import threading
-from importlib import resources
 
 import numpy as np
 from numba import njit
 
+from ._packaged import load_table
 from .errors import SceneError
 
 __all__ = [
@@ -83,8 +82,6 @@ _APPROX_SING = {"XG": (1.5, -1.2), "XM": (0.6, -1.08), "YM": (0.0, 0.96), "ZM": 
 
 _DATA_NAME = "sphere_wall_resistance.npz"
 _FORMAT_VERSION = 1
-_LOCK = threading.Lock()
-_TABLE = None
 _EXACT_POS = np.array([FUNCTION_NAMES.index(n) for n in EXACT], dtype=np.int64)
 _APPROX_POS = np.array([FUNCTION_NAMES.index(n) for n in APPROXIMATE], dtype=np.int64)
 _APPROX_A = np.array([_APPROX_SING[n][0] for n in APPROXIMATE])
@@ -117,15 +114,7 @@ class _Table:
 
 
 def _table() -> _Table:
-    global _TABLE
-    if _TABLE is None:
-        with _LOCK:
-            if _TABLE is None:
-                ref = resources.files("wallsd") / "data" / _DATA_NAME
-                with ref.open("rb") as fh:
-                    with np.load(fh) as z:
-                        _TABLE = _Table(z)
-    return _TABLE
+    return load_table(_DATA_NAME, _Table)
 
 
 def table_provenance() -> str:

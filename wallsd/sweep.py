@@ -484,14 +484,10 @@ def load_sweep(path: str | Path, overrides: list[str] | None = None) -> Sweep:
         file missing or not valid TOML, unknown keys (with a "did you mean"), bad values, a bad
         [cell] or base scene.
     """
+    from .scene import read_toml
+
     p = Path(path)
-    if not p.is_file():
-        raise SceneError(f"sweep file {str(p)!r} not found; give the path to a .toml sweep file")
-    try:
-        with p.open("rb") as fh:
-            d = tomllib.load(fh)
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
-        raise SceneError(f"sweep file {str(p)!r} is not valid TOML (UTF-8 text): {exc}") from None
+    d = read_toml(p, "sweep")
     if overrides:
         if not isinstance(d.get("set", []), list):
             raise SceneError(f"sweep: set must be a list of 'table.key=value' strings, got {d['set']!r}")

@@ -57,11 +57,10 @@ by up to ~2e-5 there); the near/far joins are continuous to ~1e-9.
 from __future__ import annotations
 
 import math
-import threading
-from importlib import resources
 
 import numpy as np
 
+from ._packaged import load_table
 from ._kernels.twosphere import (
     NFUNC,
     evaluate_pairs,
@@ -100,8 +99,6 @@ _MIRROR_POW = np.array(list(_MIRROR.values()), dtype=float)
 
 _DATA_NAME = "two_sphere_resistance.npz"
 _FORMAT_VERSION = 1
-_LOCK = threading.Lock()
-_TABLE = None           # loaded lazily
 _CACHE: dict = {}       # lam (float) -> per-lambda arrays
 _CACHE_MAX = 4096
 
@@ -140,15 +137,7 @@ class _Table:
 
 
 def _table() -> _Table:
-    global _TABLE
-    if _TABLE is None:
-        with _LOCK:
-            if _TABLE is None:
-                ref = resources.files("wallsd") / "data" / _DATA_NAME
-                with ref.open("rb") as fh:
-                    with np.load(fh) as z:
-                        _TABLE = _Table(z)
-    return _TABLE
+    return load_table(_DATA_NAME, _Table)
 
 
 def table_provenance() -> str:

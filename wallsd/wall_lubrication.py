@@ -123,18 +123,24 @@ def plane_scalars(eps: float) -> np.ndarray:
     return np.array([a / eps + b * L + c0 + c1 * eps * L for (a, b, c0, c1) in (ex[n] for n in NAMES)])
 
 
-def plane_resistance_scalars(eps: float) -> np.ndarray:
-    """The 11 scalar functions (unit radius) used for a sphere at scaled gap ``eps`` from a
-    wall: the exact ones of `wallsd.spherewall` and, for the approximate ones (XG, XM, YM, ZM),
-    the far-field one-wall value (Blake) plus the near-contact singular terms tapered off by
-    `approximate_taper`."""
+def _plane_and_far_scalars(eps: float) -> tuple[np.ndarray, np.ndarray]:
+    """(f_plane, f_ff) (11,) each, unit radius: the scalar functions used for a sphere at scaled
+    gap ``eps`` from a wall -- the exact ones of `wallsd.spherewall` and, for the approximate ones
+    (XG, XM, YM, ZM), the one-wall far field plus the near-contact singular terms tapered off by
+    `approximate_taper` -- and those of the one-wall far field ``(M0 + M_Blake)^-1`` itself."""
     f = plane_scalars(float(eps))
     ff = far_field_scalars(float(eps), np.array([0.0, -1.0, 0.0]))
     w = float(approximate_taper(eps))
     for name in APPROXIMATE:
         k = NAMES.index(name)
         f[k] = ff[k] + w * f[k]
-    return f
+    return f, ff
+
+
+def plane_resistance_scalars(eps: float) -> np.ndarray:
+    """The 11 scalar functions (unit radius) used for a sphere at scaled gap ``eps`` from a
+    wall (see `_plane_and_far_scalars`)."""
+    return _plane_and_far_scalars(eps)[0]
 
 
 def _scale(a: float) -> np.ndarray:
@@ -142,14 +148,19 @@ def _scale(a: float) -> np.ndarray:
     return np.r_[np.full(3, np.sqrt(a)), np.full(8, a**1.5)]
 
 
+def _assemble(f: np.ndarray, a: float, d) -> np.ndarray:
+    """The (11, 11) resistance of radius ``a`` from unit-radius scalars ``f``, direction ``d``."""
+    R = np.tensordot(f, basis_tensors(d), axes=1)
+    D = _scale(a)
+    R = D[:, None] * R * D[None, :]
+    return 0.5 * (R + R.T)
+
+
 def plane_resistance(a: float, eps: float, d) -> np.ndarray:
     """Sphere-plane resistance (11, 11), full local layout, of a sphere of radius ``a`` at
     scaled gap ``eps`` from a wall in direction ``d`` (internal signs: rows F, L, S on the
     fluid, columns U - U_wall, Omega, -E_inf)."""
-    R = np.tensordot(plane_resistance_scalars(eps), basis_tensors(d), axes=1)
-    D = _scale(a)
-    R = D[:, None] * R * D[None, :]
-    return 0.5 * (R + R.T)
+    return _assemble(plane_resistance_scalars(eps), a, d)
 
 
 def isolated_resistance(a: float) -> np.ndarray:
@@ -157,20 +168,19 @@ def isolated_resistance(a: float) -> np.ndarray:
     return np.diag(np.r_[np.full(3, 6 * np.pi * a), np.full(3, 8 * np.pi * a**3), np.full(5, 20 / 3 * np.pi * a**3)])
 
 
-def target_resistance(a: float, gaps, walls_in, *, far_field: bool = False) -> np.ndarray:
-    """The near-wall self resistance (11, 11) a sphere is given: the exact one-wall resistance
-    of each wall within the cutoff, superposed, ``R0 + sum_w (R_w - R0)``; with ``far_field`` the
-    same superposition of the one-wall far fields ``(M0 + M_Blake)^-1``."""
+def target_resistances(a: float, gaps, walls_in) -> tuple[np.ndarray, np.ndarray]:
+    """The near-wall self resistance (11, 11) a sphere is given -- the exact one-wall resistance
+    of each wall within the cutoff, superposed, ``R0 + sum_w (R_w - R0)`` -- and the same
+    superposition of the one-wall far fields ``(M0 + M_Blake)^-1`` (one Blake evaluation per
+    wall serves both)."""
     R0 = isolated_resistance(a)
-    R = R0.copy()
+    R, Rb = R0.copy(), R0.copy()
     for w in walls_in:
         d = np.array([0.0, -1.0, 0.0]) if w == 0 else np.array([0.0, 1.0, 0.0])
-        if far_field:
-            Rw = np.linalg.inv(one_wall_self_mobility(a, a * (1.0 + float(gaps[w])), -d))
-            R += 0.5 * (Rw + Rw.T) - R0
-        else:
-            R += plane_resistance(a, float(gaps[w]), d) - R0
-    return R
+        f, ff = _plane_and_far_scalars(float(gaps[w]))
+        R += _assemble(f, a, d) - R0
+        Rb += _assemble(ff, a, d) - R0
+    return R, Rb
 
 
 def blend(eps, cutoff: float):
@@ -224,14 +234,13 @@ def wall_correction(scene, dofs: DofMap, M: np.ndarray) -> np.ndarray:
     for i in np.unique(ii):
         walls_in = ww[ii == i]
         gaps = np.array([x[i, 1] - a[i], H - x[i, 1] - a[i]]) / a[i]
-        Rt = target_resistance(float(a[i]), gaps, walls_in)[np.ix_(sel, sel)]
+        Rt, Rb = (R_[np.ix_(sel, sel)] for R_ in target_resistances(float(a[i]), gaps, walls_in))
         blk = slice(i * m, (i + 1) * m)
         Mi = M[blk, blk]
         Rm = np.linalg.inv(0.5 * (Mi + Mi.T))
         dR = Rt - Rm
         w = float(blend(gaps[walls_in].min(), cutoff))
         if w > 0:
-            Rb = target_resistance(float(a[i]), gaps, walls_in, far_field=True)[np.ix_(sel, sel)]
             dR += w * (Rm - Rb)
         R[blk, blk] += dR
     return 0.5 * (R + R.T)

@@ -266,7 +266,7 @@ def fit_near(window=FIT_WINDOW, nterms=FIT_TERMS, npts=80):
 
 
 # --------------------------------------------------------------------------------------
-# published / formula-sheet reference numbers (fs = /work/shared/design/formulas.md)
+# published / formula-sheet reference numbers (fs = the project formula sheet, design/formulas.md)
 # --------------------------------------------------------------------------------------
 #: GCB 1967 I Tables 1 and 2 (fs 4.7): alpha, F*_t, T*_t, F*_r, T*_r as printed
 GCB1 = [
