@@ -12,6 +12,7 @@ run). Usage: python benchmarks/couette.py [T]   (default T = 20; the README quot
 import sys
 import time
 
+import wallsd  # noqa: F401  (first, before numpy: it sets OpenBLAS's spin time, see wallsd/__init__.py)
 import numpy as np
 
 from wallsd.experiments import couette_cell, shear

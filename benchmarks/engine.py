@@ -20,6 +20,7 @@ import platform
 import time
 import tracemalloc
 
+import wallsd  # noqa: F401  (first, before numpy: it sets OpenBLAS's spin time, see wallsd/__init__.py)
 import numpy as np
 import scipy.linalg as sla
 

@@ -18,6 +18,7 @@ from __future__ import annotations
 import argparse
 import time
 
+import wallsd  # noqa: F401  (first, before numpy: it sets OpenBLAS's spin time, see wallsd/__init__.py)
 import numpy as np
 import scipy.linalg as sla
 

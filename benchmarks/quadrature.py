@@ -14,6 +14,7 @@ os.environ.setdefault("WALLSD_CACHE_DIR", "off")  # measure the patch-system bui
 
 import time
 
+import wallsd  # noqa: F401  (first, before numpy: it sets OpenBLAS's spin time, see wallsd/__init__.py)
 import numpy as np
 
 import wallsd

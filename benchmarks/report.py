@@ -33,6 +33,7 @@ import datetime as _dt
 import time
 from pathlib import Path
 
+import wallsd  # noqa: F401  (first, before numpy: it sets OpenBLAS's spin time, see wallsd/__init__.py)
 import numpy as np
 
 import wallsd

@@ -16,6 +16,7 @@ import sys
 import time
 import tracemalloc
 
+import wallsd  # noqa: F401  (first, before numpy: it sets OpenBLAS's spin time, see wallsd/__init__.py)
 import numpy as np
 import scipy.linalg as sla
 

@@ -21,6 +21,7 @@ lubrication, measured in the same run.
 
 import time
 
+import wallsd  # noqa: F401  (first, before numpy: it sets OpenBLAS's spin time, see wallsd/__init__.py)
 import numpy as np
 
 import wallsd

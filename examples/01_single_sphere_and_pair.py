@@ -6,6 +6,7 @@ Shows the drag of one sphere (U = F/(6 pi)), the stresslet of a sphere in shear
 of centres (1 - 15/(4 r^4) far away, Batchelor 1976). Runs in well under a second.
 """
 
+import wallsd  # noqa: F401  (first, before numpy: it sets OpenBLAS's spin time, see wallsd/__init__.py)
 import numpy as np
 
 import wallsd

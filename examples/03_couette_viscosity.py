@@ -13,6 +13,7 @@ to wall are marked (the bursts of the seed's figure). The run file goes to
 from pathlib import Path
 
 
+import wallsd  # noqa: F401  (first, before numpy: it sets OpenBLAS's spin time, see wallsd/__init__.py)
 from wallsd.experiments import couette_cell, shear
 
 

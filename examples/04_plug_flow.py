@@ -13,6 +13,7 @@ reproduction (longer runs, other seeds, the repulsion strength). About 80 s here
 
 from pathlib import Path
 
+import wallsd  # noqa: F401  (first, before numpy: it sets OpenBLAS's spin time, see wallsd/__init__.py)
 import numpy as np
 
 from wallsd.experiments import couette_cell, shear

@@ -8,6 +8,7 @@ moves slower, U/dU0 = 1/eta_r at each instant. ``smoke=True``: 9 spheres, a few 
 
 from pathlib import Path
 
+import wallsd  # noqa: F401  (first, before numpy: it sets OpenBLAS's spin time, see wallsd/__init__.py)
 from wallsd.experiments import couette_cell, shear
 
 

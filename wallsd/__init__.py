@@ -12,7 +12,17 @@ Public API (stable names):
 * errors: `WallsdError`, `SceneError`, `OverlapError`, `MeshError`, `SolverError`
 
 Reduced units: sphere radius a = 1, viscosity mu = 1 (see ARCHITECTURE.md).
+
+Import wallsd before numpy (or export ``OPENBLAS_THREAD_TIMEOUT=4`` yourself): by default
+OpenBLAS's worker threads spin for about 2^28 cycles after every call, which starves the numba
+parallel assembly that follows (measured: the sphere-patch assembly twice as slow, the whole
+classic-cell run 1.3 times); wallsd sets a short spin time when it is imported first. A value
+you set wins.
 """
+
+import os as _os
+
+_os.environ.setdefault("OPENBLAS_THREAD_TIMEOUT", "4")
 
 from .errors import MeshError, OverlapError, SceneError, SolverError, WallsdError
 from .mobility import GrandMatrix, grand_mobility

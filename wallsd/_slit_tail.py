@@ -68,16 +68,39 @@ def _blocks(C, r, rr, lap):
     return out
 
 
+def _features(r, rr, lap):
+    """(K, 14) features [1, r (3), <r r> (9), lap] in which `_blocks` is linear."""
+    K = len(r)
+    return np.concatenate([np.ones((K, 1)), r, rr.reshape(K, 9), lap[:, None]], axis=1)
+
+
+_COEF: dict = {}
+
+
+def _coefficients(C) -> np.ndarray:
+    """(14, 11, 11): `_blocks` as a linear map of `_features`, read off `_blocks` itself at the
+    feature basis vectors (so the fast evaluation is the same formula, not a second copy)."""
+    key = C.tobytes()
+    if key not in _COEF:
+        if len(_COEF) > 16:
+            _COEF.clear()
+        f = np.eye(14)
+        base = _blocks(C, np.zeros((1, 3)), np.zeros((1, 3, 3)), np.zeros(1))[0]
+        blk = _blocks(C, f[:, 1:4], f[:, 4:13].reshape(14, 3, 3), f[:, 13])
+        blk[1:] -= base
+        blk[0] = base
+        _COEF[key] = blk
+    return _COEF[key]
+
+
 def add_sphere_sphere_tail(C, pos, radii, local, out):
     n = len(radii)
     m = len(local)
-    ia, ib = np.meshgrid(np.arange(n), np.arange(n), indexing="ij")
-    ia, ib = ia.ravel(), ib.ravel()
-    r = pos[ia] - pos[ib]
-    blk = _blocks(C, r, np.einsum("xk,xl->xkl", r, r), (radii[ia] ** 2 + radii[ib] ** 2) / 6.0)
-    blk = blk[:, local][:, :, local]
-    for k, (a, b) in enumerate(zip(ia, ib)):
-        out[a * m:(a + 1) * m, b * m:(b + 1) * m] += blk[k]
+    r = (pos[:, None, :] - pos[None, :, :]).reshape(-1, 3)
+    lap = ((radii[:, None] ** 2 + radii[None, :] ** 2) / 6.0).ravel()
+    K = _coefficients(C)[:, local][:, :, local].reshape(14, m * m)
+    blk = (_features(r, np.einsum("xk,xl->xkl", r, r), lap) @ K).reshape(n, n, m, m)
+    out += blk.transpose(0, 2, 1, 3).reshape(n * m, n * m)
 
 
 def _second_moments(rects):
@@ -95,12 +118,13 @@ def add_sphere_patch_tail(C, pos, radii, local, rects, ys, out):
     """out (n m, 3 P) += tail (sphere rows, patch force columns)."""
     cq = _centroids(rects, ys)
     sq = _second_moments(rects)
-    m = len(local)
-    for a in range(len(radii)):
-        r = pos[a][None, :] - cq
-        rr = np.einsum("xk,xl->xkl", r, r) + sq
-        blk = _blocks(C, r, rr, np.full(len(cq), radii[a] ** 2 / 6.0))[:, local, 0:3]  # (P, m, 3)
-        out[a * m:(a + 1) * m, :] += np.transpose(blk, (1, 0, 2)).reshape(m, -1)
+    n, m, P = len(radii), len(local), len(cq)
+    K = _coefficients(C)[:, local, 0:3].reshape(14, 3 * m)
+    r = (pos[:, None, :] - cq[None, :, :]).reshape(-1, 3)
+    rr = np.einsum("xk,xl->xkl", r, r) + np.tile(sq, (n, 1, 1))
+    lap = np.repeat(radii**2 / 6.0, P)
+    blk = (_features(r, rr, lap) @ K).reshape(n, P, m, 3)
+    out += blk.transpose(0, 2, 1, 3).reshape(n * m, 3 * P)
 
 
 def add_patch_patch_tail(C, rects, ys, out):

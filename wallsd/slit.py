@@ -231,6 +231,27 @@ class SlitWalls:
         return np.array(cols).T
 
     @cached_property
+    def mirror_reduction(self):
+        """(patches, columns, scale) that give ``M_sp @ mirror_basis`` for spheres in the plane
+        z = 0 from the rows of one patch per mirror pair: the monolayer rows (U_x, U_y, Omega_z,
+        E_xx-yy, E_xy, E_xx+yy-2zz) are even under z -> -z, so a sphere couples to the mirror
+        patch q of p exactly as to p with f_z reversed, and the even column of the pair is
+        sqrt(2) times p's column (p's own column for a self-mirrored patch). ``patches`` (K,)
+        the representatives, ``columns`` (Pe,) indices into their 3K columns, ``scale`` (Pe,)."""
+        mp = self.mirror_map
+        reps, cols, scale = [], [], []
+        for p in range(len(mp)):
+            q = mp[p]
+            if q < p:
+                continue
+            k = len(reps)
+            reps.append(p)
+            for c in range(2 if q == p else 3):
+                cols.append(3 * k + c)
+                scale.append(1.0 if q == p else np.sqrt(2.0))
+        return np.array(reps, dtype=np.int64), np.array(cols, dtype=np.int64), np.array(scale)
+
+    @cached_property
     def patch_system_mirror(self):
         """`patch_system` restricted to the even (monolayer) patch modes, with x, y neutrality
         (factors cached on disk like `patch_system`)."""
@@ -287,9 +308,13 @@ def combined_mobility(positions: np.ndarray, radii: np.ndarray, dofs: DofMap, wa
     return out
 
 
-def sphere_patch_coupling(positions: np.ndarray, radii: np.ndarray, dofs: DofMap, walls: SlitWalls):
-    """(sphere-sphere block (ns, ns), sphere-patch block (ns, 3P)), periodic images included."""
+def sphere_patch_coupling(positions: np.ndarray, radii: np.ndarray, dofs: DofMap, walls: SlitWalls,
+                          patches: np.ndarray | None = None):
+    """(sphere-sphere block (ns, ns), sphere-patch block (ns, 3P)), periodic images included;
+    ``patches`` (indices) restricts the columns to those patches (in that order)."""
     rects, ys = walls.patch_arrays()
+    if patches is not None:
+        rects, ys = np.ascontiguousarray(rects[patches]), np.ascontiguousarray(ys[patches])
     ns = dofs.size
     pos = np.ascontiguousarray(positions, float)
     rad = np.ascontiguousarray(radii, float)
@@ -331,13 +356,16 @@ def patch_forces(positions, radii, dofs: DofMap, walls: SlitWalls, P_spheres: np
 def wall_corrected_mobility(positions: np.ndarray, radii: np.ndarray, dofs: DofMap, walls: SlitWalls) -> np.ndarray:
     """The spheres' grand mobility with the walls eliminated (patches and the neutrality
     multiplier), laid out by ``dofs``; symmetric. The patch system is factored once per walls."""
-    Mss, Msp = sphere_patch_coupling(positions, radii, dofs, walls)
     if dofs.symmetry == "monolayer" and walls.mirror_map is not None:
-        # even patch modes only (half the wall unknowns), x and y neutrality
+        # even patch modes only (half the wall unknowns), x and y neutrality; the rows of one
+        # patch per mirror pair give them (`SlitWalls.mirror_reduction`)
         _, lu, _ = walls.patch_system_mirror
-        Msp = Msp @ walls.mirror_basis
+        reps, cols, scale = walls.mirror_reduction
+        Mss, Msp = sphere_patch_coupling(positions, radii, dofs, walls, patches=reps)
+        Msp = Msp[:, cols] * scale
         comps = (0, 1)
     else:
+        Mss, Msp = sphere_patch_coupling(positions, radii, dofs, walls)
         _, lu, _ = walls.patch_system
         comps = (0, 1, 2)
     Bs = _translation_rows(dofs, comps)

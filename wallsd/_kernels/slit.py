@@ -92,75 +92,104 @@ def assemble_patch_patch(rects, ys, L, M, gx, gw, out, r0):
                     out[r0 + 3 * q + j, r0 + 3 * p + i] = acc[i, j]
 
 
+SQ2 = np.sqrt(2.0)
+SQ6 = np.sqrt(6.0)
+
+
 @njit(cache=True)
-def point_force_rows(xa, aa, yv, B, out):
-    """(11, 3) DBB87 rows of sphere (xa, radius aa) for a unit point force at ``yv`` (a source of
-    radius 0): the same numbers as the F columns of `pair_block_work` with source radius 0, for
-    a fraction of the work. With r = xa - yv (mu = 1):
+def add_point_force_rows(xa, aa, yv, w, out):
+    """out (11, 3) += w times the DBB87 rows of sphere (xa, radius aa) for a unit point force at
+    ``yv`` (a source of radius 0): the same numbers as the F columns of `pair_block_work` with
+    source radius 0, for a fraction of the work. With r = xa - yv (mu = 1):
 
         U = (1 + aa^2/6 Lap) J F,   Omega = (F x r) / (8 pi r^3),
         E = (1 + aa^2/10 Lap) e,    e_ik = (r.F)(delta_ik - 3 r_i r_k / r^2) / (8 pi r^3),
         Lap J_ij = (delta_ij/r^3 - 3 r_i r_j/r^5) / (4 pi),
         Lap e_ik = -(3 (F_i r_k + F_k r_i + delta_ik r.F)/r^5 - 15 r_i r_k r.F/r^7) / (4 pi).
-    """
+
+    For a unit force along j, E_ik = A r_j delta_ik + Bc r_i r_k r_j + D (delta_ij r_k +
+    delta_kj r_i) with A = c8/r^3 - 3 c4 f10/r^5, Bc = -3 c8/r^5 + 15 c4 f10/r^7,
+    D = -3 c4 f10/r^5; the strain rows are its components in `wallsd.dofs.BASIS` (the A part is
+    isotropic and drops out)."""
     r0 = xa[0] - yv[0]
     r1 = xa[1] - yv[1]
     r2 = xa[2] - yv[2]
     rr = r0 * r0 + r1 * r1 + r2 * r2
-    rn = np.sqrt(rr)
-    ir = 1.0 / rn
+    ir = 1.0 / np.sqrt(rr)
     ir3 = ir / rr
     ir5 = ir3 / rr
     ir7 = ir5 / rr
-    rv = (r0, r1, r2)
     c8 = 1.0 / (8.0 * PI)
     c4 = 1.0 / (4.0 * PI)
     f6 = aa * aa / 6.0
     f10 = aa * aa / 10.0
-    for i in range(3):
-        for j in range(3):
-            dij = 1.0 if i == j else 0.0
-            J = c8 * (dij * ir + rv[i] * rv[j] * ir3)
-            LJ = c4 * (dij * ir3 - 3.0 * rv[i] * rv[j] * ir5)
-            out[i, j] = J + f6 * LJ
-    # Omega_i = eps_ijk F_j r_k / (8 pi r^3): column j (unit F_j)
-    out[3, 0] = 0.0
-    out[3, 1] = c8 * r2 * ir3
-    out[3, 2] = -c8 * r1 * ir3
-    out[4, 0] = -c8 * r2 * ir3
-    out[4, 1] = 0.0
-    out[4, 2] = c8 * r0 * ir3
-    out[5, 0] = c8 * r1 * ir3
-    out[5, 1] = -c8 * r0 * ir3
-    out[5, 2] = 0.0
-    for j in range(3):  # unit force along j: r.F = r_j
-        for m in range(5):
-            acc = 0.0
-            for i in range(3):
-                for k in range(3):
-                    bm = B[m, i, k]
-                    if bm == 0.0:
-                        continue
-                    dik = 1.0 if i == k else 0.0
-                    e = c8 * rv[j] * (dik - 3.0 * rv[i] * rv[k] / rr) * ir3
-                    fi = 1.0 if i == j else 0.0
-                    fk = 1.0 if k == j else 0.0
-                    le = -c4 * (3.0 * (fi * rv[k] + fk * rv[i] + dik * rv[j]) * ir5
-                                - 15.0 * rv[i] * rv[k] * rv[j] * ir7)
-                    acc += bm * (e + f10 * le)
-            out[6 + m, j] = acc
+    # U rows: c8 (d_ij/r + r_i r_j/r^3) + f6 c4 (d_ij/r^3 - 3 r_i r_j/r^5)
+    dg = w * (c8 * ir + f6 * c4 * ir3)
+    q = w * (c8 * ir3 - 3.0 * f6 * c4 * ir5)
+    out[0, 0] += dg + q * r0 * r0
+    out[1, 1] += dg + q * r1 * r1
+    out[2, 2] += dg + q * r2 * r2
+    v = q * r0 * r1
+    out[0, 1] += v
+    out[1, 0] += v
+    v = q * r0 * r2
+    out[0, 2] += v
+    out[2, 0] += v
+    v = q * r1 * r2
+    out[1, 2] += v
+    out[2, 1] += v
+    # Omega_i = eps_ijk F_j r_k / (8 pi r^3)
+    o = w * c8 * ir3
+    out[3, 1] += o * r2
+    out[3, 2] -= o * r1
+    out[4, 0] -= o * r2
+    out[4, 2] += o * r0
+    out[5, 0] += o * r1
+    out[5, 1] -= o * r0
+    # strain rows
+    Bc = w * (-3.0 * c8 * ir5 + 15.0 * c4 * f10 * ir7)
+    D = w * (-3.0 * c4 * f10 * ir5)
+    e00 = Bc * r0 * r0
+    e11 = Bc * r1 * r1
+    e22 = Bc * r2 * r2
+    e01 = Bc * r0 * r1
+    e02 = Bc * r0 * r2
+    e12 = Bc * r1 * r2
+    i2 = 1.0 / SQ2
+    i6 = 1.0 / SQ6
+    for j in range(3):
+        rj = r0 if j == 0 else (r1 if j == 1 else r2)
+        t00 = e00 * rj + (2.0 * D * r0 if j == 0 else 0.0)
+        t11 = e11 * rj + (2.0 * D * r1 if j == 1 else 0.0)
+        t22 = e22 * rj + (2.0 * D * r2 if j == 2 else 0.0)
+        t01 = e01 * rj + (D * r1 if j == 0 else (D * r0 if j == 1 else 0.0))
+        t02 = e02 * rj + (D * r2 if j == 0 else (D * r0 if j == 2 else 0.0))
+        t12 = e12 * rj + (D * r2 if j == 1 else (D * r1 if j == 2 else 0.0))
+        out[6, j] += (t00 - t11) * i2
+        out[7, j] += SQ2 * t01
+        out[8, j] += (t00 + t11 - 2.0 * t22) * i6
+        out[9, j] += SQ2 * t02
+        out[10, j] += SQ2 * t12
 
 
 @njit(cache=True)
-def sphere_patch_rows(xa, aa, R, yq, L, M, gx, gw, out, scratch, y):
+def point_force_rows(xa, aa, yv, out):
+    """out (11, 3) = the rows of `add_point_force_rows` (weight 1)."""
+    for i in range(11):
+        for j in range(3):
+            out[i, j] = 0.0
+    add_point_force_rows(xa, aa, yv, 1.0, out)
+
+
+@njit(cache=True)
+def sphere_patch_rows(xa, aa, R, yq, L, M, gx, gw, out, y):
     """(11, 3) sum over images of the patch-averaged DBB87 rows of sphere (xa, aa) for a unit
     point force spread over rectangle R on y = yq. ``gx, gw`` (5, 7): tensor Gauss rules of
     1, 2, 3, 4 and 6 points in rows 0-4 (padded); column 6 of row 0 holds the distance
     thresholds, in patch sizes (diagonals), t0 < t1 < t2 < t3 in gw[0, 1:5]: 6 points within t0
     sizes (patches split to half the distance), 4 within t1, 3 within t2, 2 within t3, 1 beyond
     (see `wallsd.slit.SPHERE_PATCH_RULE` for the values and their measured error).
-    ``scratch`` is `pair_scratch()`, ``y`` (3,) scratch."""
-    B, blk, e, EF, US, EL, ES = scratch
+    ``y`` (3,) scratch."""
     y[1] = yq
     lx = R[1] - R[0]
     lz = R[3] - R[2]
@@ -194,11 +223,7 @@ def sphere_patch_rows(xa, aa, R, yq, L, M, gx, gw, out, scratch, y):
                     y[0] = R[0] + n * L + lx * (sx + 0.5 * (gx[rule, p1] + 1.0)) / k
                     for p2 in range(ng):
                         y[2] = R[2] + lz * (sz + 0.5 * (gx[rule, p2] + 1.0)) / k
-                        w = gw[rule, p1] * gw[rule, p2] * norm
-                        point_force_rows(xa, aa, y, B, blk)
-                        for i in range(11):
-                            for j in range(3):
-                                out[i, j] += w * blk[i, j]
+                        add_point_force_rows(xa, aa, y, gw[rule, p1] * gw[rule, p2] * norm, out)
 
 
 @njit(cache=True, parallel=True)
@@ -210,10 +235,9 @@ def assemble_sphere_patch(pos, radii, local, rects, ys, L, M, gx, gw, out):
     P = rects.shape[0]
     for a in prange(n):
         blk = np.empty((11, 3))
-        scratch = pair_scratch()
         y = np.empty(3)
         for q in range(P):
-            sphere_patch_rows(pos[a], radii[a], rects[q], ys[q], L, M, gx, gw, blk, scratch, y)
+            sphere_patch_rows(pos[a], radii[a], rects[q], ys[q], L, M, gx, gw, blk, y)
             for pi in range(m):
                 for j in range(3):
                     out[a * m + pi, 3 * q + j] = blk[local[pi], j]
