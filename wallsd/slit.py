@@ -86,6 +86,60 @@ def _sphere_patch_rules(thresholds=None):
     return gx, gw
 
 
+class PatchSystem:
+    """The factored patch system ``K = [[W, B], [B^T, 0]]`` (W the patch block, B the
+    neutrality rows) and the two operations the walls need from it.
+
+    W is the Galerkin average of a positive definite kernel and is factored by Cholesky,
+    ``W = U^T U``; the constraint is eliminated through ``Z = U^-T B`` and ``S = Z^T Z``:
+
+        [G_p B_s] K^-1 [G_p B_s]^T = Y^T Y - (V - B_s) S^-1 (V - B_s)^T,  Y = U^-T G_p^T, V = Y^T Z
+
+    (one triangular solve and one symmetric rank-k product: half the work of an LU solve and a
+    general product). Should W not be numerically positive definite (a degenerate mesh from a
+    file), K is LU-factored instead and the same operations use it."""
+
+    def __init__(self, W: np.ndarray | None, B: np.ndarray, factors=None):
+        self.B = B
+        if factors is None:
+            try:
+                factors = ("chol", sla.cholesky(W, lower=False, check_finite=False))
+            except np.linalg.LinAlgError:
+                K = np.block([[W, B], [B.T, np.zeros((B.shape[1],) * 2)]])
+                factors = ("lu",) + sla.lu_factor(K, overwrite_a=True, check_finite=False)
+        self.factors = factors
+        if factors[0] == "chol":
+            self.Z = sla.solve_triangular(factors[1], B, trans="T", check_finite=False)
+            self.S = sla.cho_factor(self.Z.T @ self.Z)
+
+    @property
+    def method(self) -> str:
+        return self.factors[0]
+
+    def eliminate(self, Gp: np.ndarray, Bs: np.ndarray) -> np.ndarray:
+        """``[Gp Bs] K^-1 [Gp Bs]^T`` (ns, ns) for couplings Gp (ns, np) and constraint rows Bs."""
+        if self.method == "chol":
+            Y = sla.solve_triangular(self.factors[1], Gp.T, trans="T", check_finite=False)
+            D = Y.T @ self.Z - Bs
+            return Y.T @ Y - D @ sla.cho_solve(self.S, D.T)
+        G = np.hstack([Gp, Bs])
+        return G @ sla.lu_solve(self.factors[1:], G.T, check_finite=False)
+
+    def solve(self, b: np.ndarray, c: np.ndarray) -> np.ndarray:
+        """The patch part x of the solution of ``W x + B lam = b, B^T x = c``."""
+        if self.method == "chol":
+            U = self.factors[1]
+
+            def winv(v):
+                return sla.solve_triangular(U, sla.solve_triangular(U, v, trans="T", check_finite=False),
+                                            check_finite=False)
+
+            wb = winv(b)
+            lam = sla.cho_solve(self.S, self.B.T @ wb - c)
+            return wb - winv(self.B @ lam)
+        return sla.lu_solve(self.factors[1:], np.concatenate([b, c]), check_finite=False)[:len(b)]
+
+
 @dataclass(frozen=True, eq=False)
 class SlitWalls:
     """Two patch walls of a slit cell.
@@ -155,42 +209,40 @@ class SlitWalls:
         h.update(_KERNEL_HASH.encode())
         return h.hexdigest()[:20]
 
-    def _factored(self, kind: str, build):
-        """LU factors of a saddle matrix, from the on-disk cache when possible (`cache_dir`)."""
+    def _factored(self, kind: str, build, B: np.ndarray) -> PatchSystem:
+        """The `PatchSystem` of the patch block ``build()`` with constraint rows B, its factors
+        from the on-disk cache when possible (`cache_dir`)."""
         d = cache_dir()
         path = None if d is None else d / f"patch_{kind}_{self._cache_key(kind)}.npz"
         if path is not None and path.is_file():
             try:
                 with np.load(path) as z:
-                    return z["lu"], z["piv"]
+                    f = (str(z["method"]),) + tuple(z[k] for k in ("a", "piv") if k in z)
+                return PatchSystem(None, B, f)
             except Exception:
                 pass  # unreadable cache entry: rebuild and overwrite
-        K = build()
-        lu, piv = sla.lu_factor(K, overwrite_a=True, check_finite=False)
-        if path is not None and lu.nbytes <= CACHE_MAX_BYTES:
+        ps = PatchSystem(build(), B)
+        f = ps.factors
+        if path is not None and f[1].nbytes <= CACHE_MAX_BYTES:
             try:
                 d.mkdir(parents=True, exist_ok=True)
                 tmp = path.with_name(path.name + f".{os.getpid()}.tmp.npz")
-                np.savez(tmp, lu=lu, piv=piv)
+                np.savez(tmp, method=f[0], a=f[1], **({"piv": f[2]} if len(f) > 2 else {}))
                 os.replace(tmp, path)
             except OSError:
                 pass  # a read-only or full cache directory only costs speed
-        return lu, piv
+        return ps
 
     @cached_property
     def patch_system(self):
-        """The patch-patch block with the neutrality rows, factored once (it does not depend on
-        the spheres): (W_pp, LU factors of K = [[W_pp, B_p], [B_p^T, 0]], B_p). The factors are
-        cached on disk keyed by a hash of the walls (`cache_dir`)."""
+        """The `PatchSystem` of the patch-patch block W_pp and the neutrality rows B_p, factored
+        once (it does not depend on the spheres); the factors are cached on disk keyed by a hash
+        of the walls (`cache_dir`)."""
         P = self.n_patches
         Bp = np.zeros((3 * P, 3))
         for c in range(3):
             Bp[c::3, c] = 1.0
-
-        def build():
-            return np.block([[self.patch_matrix, Bp], [Bp.T, np.zeros((3, 3))]])
-
-        return None, self._factored("full", build), Bp
+        return self._factored("full", lambda: self.patch_matrix, Bp)
 
     @cached_property
     def mirror_map(self):
@@ -262,11 +314,7 @@ class SlitWalls:
         Bp[1::3, 1] = 1.0
         Be = T.T @ Bp
 
-        def build():
-            We = T.T @ self.patch_matrix @ T
-            return np.block([[We, Be], [Be.T, np.zeros((2, 2))]])
-
-        return None, self._factored("mirror", build), Be
+        return self._factored("mirror", lambda: T.T @ self.patch_matrix @ T, Be)
 
     def patch_arrays(self):
         """(rects (P, 4), ys (P,)): bottom patches first, then top."""
@@ -346,11 +394,9 @@ def patch_forces(positions, radii, dofs: DofMap, walls: SlitWalls, P_spheres: np
     force-like vector ``P_spheres`` (layout ``dofs``, F, L and S on the fluid): the patch rows of
     the eliminated system. Their sum over a wall is the *direct* excess wall force, the
     momentum-balance diagnostic of the reciprocal value (full patch set, no mirror pairing)."""
-    _, lu, _ = walls.patch_system
     _, Msp = sphere_patch_coupling(positions, radii, dofs, walls)
     Bs = _translation_rows(dofs, (0, 1, 2))
-    X = sla.lu_solve(lu, np.concatenate([-(Msp.T @ P_spheres), -(Bs.T @ P_spheres)]))
-    return X[:-3]
+    return walls.patch_system.solve(-(Msp.T @ P_spheres), -(Bs.T @ P_spheres))
 
 
 def wall_corrected_mobility(positions: np.ndarray, radii: np.ndarray, dofs: DofMap, walls: SlitWalls) -> np.ndarray:
@@ -359,19 +405,16 @@ def wall_corrected_mobility(positions: np.ndarray, radii: np.ndarray, dofs: DofM
     if dofs.symmetry == "monolayer" and walls.mirror_map is not None:
         # even patch modes only (half the wall unknowns), x and y neutrality; the rows of one
         # patch per mirror pair give them (`SlitWalls.mirror_reduction`)
-        _, lu, _ = walls.patch_system_mirror
+        system = walls.patch_system_mirror
         reps, cols, scale = walls.mirror_reduction
         Mss, Msp = sphere_patch_coupling(positions, radii, dofs, walls, patches=reps)
         Msp = Msp[:, cols] * scale
         comps = (0, 1)
     else:
         Mss, Msp = sphere_patch_coupling(positions, radii, dofs, walls)
-        _, lu, _ = walls.patch_system
+        system = walls.patch_system
         comps = (0, 1, 2)
-    Bs = _translation_rows(dofs, comps)
-    rhs = np.vstack([Msp.T, Bs.T])
-    X = sla.lu_solve(lu, rhs)
-    Meff = Mss - np.hstack([Msp, Bs]) @ X
+    Meff = Mss - system.eliminate(Msp, _translation_rows(dofs, comps))
     Meff = 0.5 * (Meff + Meff.T)
     try:
         np.linalg.cholesky(Meff)

@@ -87,10 +87,23 @@ def scalars_of(R: np.ndarray, d) -> tuple[np.ndarray, float]:
     """Least-squares scalar functions (11,) of a unit-radius sphere-plane resistance ``R``
     (11, 11) and the relative residual of the fit (0 for a matrix with the symmetry of a sphere
     near a plane)."""
-    T = basis_tensors(d).reshape(11, -1).T
-    f, *_ = np.linalg.lstsq(T, R.ravel(), rcond=None)
+    T, P = _projector(d)
+    f = P @ R.ravel()
     res = np.linalg.norm(T @ f - R.ravel()) / np.linalg.norm(R)
     return f, float(res)
+
+
+_P_CACHE: dict = {}
+
+
+def _projector(d):
+    """(T (121, 11), its pseudo-inverse (11, 121)): the least-squares fit of `scalars_of` as one
+    product (the basis tensors have full column rank)."""
+    key = tuple(np.round(np.asarray(d, float), 15))
+    if key not in _P_CACHE:
+        T = basis_tensors(d).reshape(11, -1).T
+        _P_CACHE[key] = (T, np.linalg.pinv(T))
+    return _P_CACHE[key]
 
 
 def far_field_scalars(eps: float, d) -> np.ndarray:

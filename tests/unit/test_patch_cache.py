@@ -30,3 +30,36 @@ def test_cache_off(tmp_path, monkeypatch):
     monkeypatch.setenv("WALLSD_CACHE_DIR", "off")
     _M(graded_walls(6.0, 10.0, 12.0, 1.0, 1.5))
     assert not list(tmp_path.iterdir())
+
+
+def test_patch_system_cholesky_route_equals_saddle_point_lu():
+    """`PatchSystem` eliminates the patches and the neutrality multiplier through the Cholesky
+    factor of the SPD patch block; it must equal the direct LU solve of the saddle-point matrix
+    K = [[W, B], [B^T, 0]] (used as the fallback) for both operations."""
+    import scipy.linalg as sla
+
+    from wallsd.slit import PatchSystem
+
+    rng = np.random.default_rng(4)
+    n, k, ns = 40, 3, 7
+    A = rng.normal(size=(n, n))
+    W = A @ A.T + n * np.eye(n)
+    B = np.zeros((n, k))
+    for c in range(k):
+        B[c::k, c] = 1.0
+    K = np.block([[W, B], [B.T, np.zeros((k, k))]])
+    chol = PatchSystem(W, B)
+    lu = PatchSystem(None, B, ("lu",) + sla.lu_factor(K))
+    assert chol.method == "chol" and lu.method == "lu"
+    Gp, Bs = rng.normal(size=(ns, n)), rng.normal(size=(ns, k))
+    G = np.hstack([Gp, Bs])
+    ref = G @ np.linalg.solve(K, G.T)
+    for ps in (chol, lu):
+        assert np.allclose(ps.eliminate(Gp, Bs), ref, rtol=1e-11, atol=1e-12 * np.abs(ref).max())
+    b, c = rng.normal(size=n), rng.normal(size=k)
+    x = np.linalg.solve(K, np.r_[b, c])[:n]
+    for ps in (chol, lu):
+        assert np.allclose(ps.solve(b, c), x, rtol=1e-11, atol=1e-12)
+    # a patch block that is not positive definite falls back to the LU of K
+    Wbad = W - 2 * np.abs(np.linalg.eigvalsh(W)).max() * np.eye(n) * (np.arange(n) == 0)
+    assert PatchSystem(Wbad, B).method == "lu"

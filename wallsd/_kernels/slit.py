@@ -243,15 +243,16 @@ def assemble_sphere_patch(pos, radii, local, rects, ys, L, M, gx, gw, out):
                     out[a * m + pi, 3 * q + j] = blk[local[pi], j]
 
 
-@njit(cache=True)
+@njit(cache=True, parallel=True)
 def assemble_sphere_sphere(pos, radii, local, L, M, out):
-    """Periodic DBB87 sphere-sphere blocks (self images included)."""
+    """Periodic DBB87 sphere-sphere blocks (self images included). Threads over rows a (pairs
+    b >= a, mirrored): the blocks (a, b) and (b, a) are written by row a's thread only."""
     n = pos.shape[0]
     m = local.shape[0]
-    B, blk, e, EF, US, EL, ES = pair_scratch()
-    acc = np.empty((11, 11))
-    xb = np.empty(3)
-    for a in range(n):
+    for a in prange(n):
+        B, blk, e, EF, US, EL, ES = pair_scratch()
+        acc = np.empty((11, 11))
+        xb = np.empty(3)
         for b in range(a, n):
             for i in range(11):
                 for j in range(11):
