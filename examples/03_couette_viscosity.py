@@ -7,7 +7,7 @@ particle-wall lubrication. The relative viscosity from the wall force and from t
 recorded at every step; the times when a lubrication-connected cluster spans the gap from wall
 to wall are marked (the bursts of the seed's figure). The run file goes to
 ``out_dir/03_run.h5`` (render it with ``wallsd render``). The full run (t = 1000) takes about
-8 minutes on a 2-core machine (README); ``smoke=True`` runs 9 spheres for a few steps (seconds).
+4 minutes on a 2-core machine (README); ``smoke=True`` runs 9 spheres for a few steps (seconds).
 """
 
 from pathlib import Path
@@ -15,6 +15,27 @@ from pathlib import Path
 
 import wallsd  # noqa: F401  (first, before numpy: it sets OpenBLAS's spin time, see wallsd/__init__.py)
 from wallsd.experiments import couette_cell, shear
+
+
+#: Gap [a] that connects spheres (and spheres to walls) in the clusters marked on the trace; the
+#: seed gives no number, so the run also prints the spanning statistics for 0.1, 0.2 and 0.3 a.
+SPAN_GAP = 0.2
+
+
+def spanning_by_threshold(sc, a, gaps=(0.1, 0.2, 0.3)):
+    """(gap, fraction of frames with a spanning cluster, mean eta_r when spanning, otherwise)."""
+    import numpy as np
+
+    from wallsd.observables import clusters, spanning_clusters
+
+    H, L, r = float(sc.walls.height), float(sc.walls.period), sc.spheres.radii
+    rows = []
+    for g in gaps:
+        span = np.array([len(spanning_clusters(x, r, clusters(x, r, L, g), H, g)) > 0 for x in a["positions"]])
+        eta = a["eta_wall"]
+        rows.append((g, float(span.mean()), float(eta[span].mean()) if span.any() else float("nan"),
+                     float(eta[~span].mean()) if (~span).any() else float("nan")))
+    return rows
 
 
 def main(smoke: bool = False, out_dir: str | Path = "examples_output") -> dict:
@@ -27,12 +48,16 @@ def main(smoke: bool = False, out_dir: str | Path = "examples_output") -> dict:
     from wallsd.io.hdf5 import H5Writer
     from wallsd.plan import make_plan
 
-    res = shear(sc, writers=[H5Writer(out / "03_run.h5", sc, make_plan(sc))])
+    res = shear(sc, writers=[H5Writer(out / "03_run.h5", sc, make_plan(sc))], cluster_gap=SPAN_GAP)
     a = res.arrays()
     s = res.summary(skip=0.0 if smoke else 50.0)
     print(f"{sc.n_spheres} spheres, H = {sc.walls.height:.3g}: {len(a['time'])} frames in {res.wall_time:.3g} s; "
           f"eta_r (wall) = {s['eta_wall'][0]:.4f} +- {s['eta_wall'][1]:.2g}; "
-          f"spanning {100 * s['spanning_fraction']:.0f} % of the time")
+          f"spanning (gap < {SPAN_GAP:g} a) {100 * s['spanning_fraction']:.0f} % of the time")
+    span_table = spanning_by_threshold(sc, a)
+    for gap, frac, eta_span, eta_rest in span_table:
+        print(f"  cluster gap < {gap:g} a: spans {100 * frac:.1f} % of the time; mean eta_r when spanning "
+              f"{eta_span:.3f}, otherwise {eta_rest:.3f}")
     try:
         from wallsd.render import _figure
 
@@ -42,14 +67,16 @@ def main(smoke: bool = False, out_dir: str | Path = "examples_output") -> dict:
         ax.plot(a["time"], a["eta_stresslet"], "--", lw=0.8, label="stresslets")
         span = a["spanning"].astype(bool)
         if span.any():
-            ax.plot(a["time"][span], a["eta_wall"][span], "r.", ms=3, label="cluster spans the gap")
+            ax.plot(a["time"][span], a["eta_wall"][span], "r.", ms=3,
+                    label=f"cluster spans the gap (gaps < {SPAN_GAP:g} a)")
         ax.set_xlabel("t dU / a")
         ax.set_ylabel("eta_r")
         ax.legend()
         fig.savefig(out / "03_viscosity_trace.png", dpi=120)
     except Exception as exc:  # matplotlib missing: the numbers are still returned
         print(f"(no plot: {exc})")
-    return {"eta_wall": a["eta_wall"], "eta_stresslet": a["eta_stresslet"], "summary": s, "time": a["time"]}
+    return {"eta_wall": a["eta_wall"], "eta_stresslet": a["eta_stresslet"], "summary": s, "time": a["time"],
+            "spanning_by_threshold": span_table}
 
 
 if __name__ == "__main__":

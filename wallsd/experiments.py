@@ -28,7 +28,10 @@ from .observables import block_average, clusters, spanning_clusters
 from .rheology import observables
 from .scene import Scene
 
-#: Surface gap [a] below which two spheres (or a sphere and a wall) count as connected in a cluster.
+#: Default surface gap [a] below which two spheres (or a sphere and a wall) count as connected in
+#: a cluster (`shear`'s ``cluster_gap``). The seed gives no number; in the classic cell the
+#: viscosity bursts line up with spanning clusters at 0.2 a (example 03 prints the spanning
+#: fraction and the conditional mean eta_r for 0.1, 0.2 and 0.3 a).
 CLUSTER_GAP = 0.1
 
 
@@ -124,9 +127,10 @@ class ShearResult:
 
 
 class _Recorder:
-    def __init__(self, res: ShearResult, every: int):
+    def __init__(self, res: ShearResult, every: int, cluster_gap: float):
         self.res = res
         self.every = every
+        self.gap = float(cluster_gap)
 
     def frame(self, state, sol) -> None:
         if state.step % self.every:
@@ -143,9 +147,9 @@ class _Recorder:
         r.N2.append(ob.get("N2", np.nan))
         r.wall_velocity.append(float(sol.wall_velocities[1, 0]))
         x, a = state.positions, sc.spheres.radii
-        lab = clusters(x, a, float(sc.walls.period), CLUSTER_GAP)
+        lab = clusters(x, a, float(sc.walls.period), self.gap)
         r.largest_cluster.append(int(np.bincount(lab).max()))
-        span = spanning_clusters(x, a, lab, float(sc.walls.height), CLUSTER_GAP)
+        span = spanning_clusters(x, a, lab, float(sc.walls.height), self.gap)
         r.spanning.append(len(span) > 0)
         r.positions.append(np.array(x))
         r.velocities.append(np.array(sol.velocities))
@@ -157,7 +161,7 @@ class _Recorder:
         pass
 
 
-def shear(scene: Scene, *, writers=(), record_every: int = 1) -> ShearResult:
+def shear(scene: Scene, *, writers=(), record_every: int = 1, cluster_gap: float = CLUSTER_GAP) -> ShearResult:
     """Run a Couette-cell scene (set velocity or set force) and record its rheology per step.
 
     Parameters
@@ -165,13 +169,17 @@ def shear(scene: Scene, *, writers=(), record_every: int = 1) -> ShearResult:
     scene : Scene with [walls] (e.g. from `couette_cell`); its [run] sets the length
     writers : extra writers (e.g. `wallsd.io.hdf5.H5Writer`, `wallsd.simulation.ProgressWriter`)
     record_every : record every this many steps
+    cluster_gap : [a] surface gap (sphere-sphere and sphere-wall) below which spheres are
+        connected, for ``largest_cluster`` and ``spanning``
     """
     from .simulation import Simulation
 
     if scene.walls is None:
         raise SceneError("shear: the scene has no [walls]; a Couette-cell experiment needs them")
+    if not (np.isfinite(cluster_gap) and cluster_gap >= 0):
+        raise SceneError(f"shear: cluster_gap must be a finite gap >= 0 [a], got {cluster_gap!r}")
     res = ShearResult(scene)
-    sim = Simulation(scene, writers=[_Recorder(res, record_every), *writers])
+    sim = Simulation(scene, writers=[_Recorder(res, record_every, cluster_gap), *writers])
     t0 = _time.perf_counter()
     sim.run()
     res.wall_time = _time.perf_counter() - t0
