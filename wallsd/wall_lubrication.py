@@ -43,7 +43,7 @@ import numpy as np
 
 from ._kernels.lubrication import _row_blocks
 from ._kernels.mobility import _basis
-from .blake import one_wall_self_mobility
+from .blake import one_wall_self_mobility_unit
 from .dofs import DofMap
 from .errors import OverlapError
 from .spherewall import APPROXIMATE as _APPROXIMATE
@@ -106,12 +106,15 @@ def _projector(d):
     return _P_CACHE[key]
 
 
-def far_field_scalars(eps: float, d) -> np.ndarray:
-    """The scalar functions of ``(M0 + M_Blake)^-1`` at scaled gap ``eps`` (unit radius)."""
+def far_field_scalars(eps, d=(0.0, -1.0, 0.0)) -> np.ndarray:
+    """The scalar functions of ``(M0 + M_Blake)^-1`` at scaled gap(s) ``eps`` (unit radius):
+    (11,) for a float, (K, 11) for an array (K,)."""
     d = np.asarray(d, float)
-    Mb = one_wall_self_mobility(1.0, 1.0 + eps, -d)
-    R = np.linalg.inv(Mb)
-    return scalars_of(0.5 * (R + R.T), d)[0]
+    e = np.atleast_1d(np.asarray(eps, float))
+    R = np.linalg.inv(one_wall_self_mobility_unit(1.0 + e, -d))
+    R = 0.5 * (R + np.swapaxes(R, 1, 2))
+    f = R.reshape(len(e), -1) @ _projector(d)[1].T
+    return f if np.ndim(eps) else f[0]
 
 
 def approximate_taper(eps):
@@ -120,34 +123,45 @@ def approximate_taper(eps):
     return np.where(eps < 1.0, (1.0 - np.minimum(eps, 1.0)) ** 2, 0.0)
 
 
-def plane_scalars(eps: float) -> np.ndarray:
-    """The sphere-plane functions (11,) of `wallsd.spherewall` at scaled gap ``eps``; below the
-    tabulated range (gaps under 1e-6 a, reachable in a run whose integrator allows gaps down to
-    `wallsd.integrate.GAP_FLOOR`) from their near-contact expansion
-    ``a/eps + b ln(1/eps) + c0 + c1 eps ln(1/eps)``, whose error there is O(eps)."""
+def plane_scalars(eps) -> np.ndarray:
+    """The sphere-plane functions of `wallsd.spherewall` at scaled gap(s) ``eps``, (11,) for a
+    float, (K, 11) for an array; below the tabulated range (gaps under 1e-6 a, reachable in a run
+    whose integrator allows gaps down to `wallsd.integrate.GAP_FLOOR`) from their near-contact
+    expansion ``a/eps + b ln(1/eps) + c0 + c1 eps ln(1/eps)``, whose error there is O(eps)."""
     from .spherewall import GAP_RANGE, near_contact_expansion, resistance_scalars
 
-    if eps >= GAP_RANGE[0]:
-        return np.asarray(resistance_scalars(np.asarray([eps], float)))[0]
-    if not eps > 0:
-        raise OverlapError(f"particle-wall lubrication: scaled wall gap {eps:.3g} is not positive")
-    ex = near_contact_expansion()
-    L = np.log(1.0 / eps)
-    return np.array([a / eps + b * L + c0 + c1 * eps * L for (a, b, c0, c1) in (ex[n] for n in NAMES)])
+    e = np.atleast_1d(np.asarray(eps, float))
+    if not np.all(e > 0):
+        bad = e[~(e > 0)][0]
+        raise OverlapError(f"particle-wall lubrication: scaled wall gap {bad:.3g} is not positive")
+    out = np.empty((len(e), len(NAMES)))
+    tab = e >= GAP_RANGE[0]
+    if tab.any():
+        out[tab] = np.asarray(resistance_scalars(e[tab]))
+    if (~tab).any():
+        ex = near_contact_expansion()
+        c = np.array([ex[n] for n in NAMES])  # (11, 4)
+        es = e[~tab][:, None]
+        L = np.log(1.0 / es)
+        out[~tab] = c[:, 0] / es + c[:, 1] * L + c[:, 2] + c[:, 3] * es * L
+    return out if np.ndim(eps) else out[0]
 
 
-def _plane_and_far_scalars(eps: float) -> tuple[np.ndarray, np.ndarray]:
-    """(f_plane, f_ff) (11,) each, unit radius: the scalar functions used for a sphere at scaled
-    gap ``eps`` from a wall -- the exact ones of `wallsd.spherewall` and, for the approximate ones
-    (XG, XM, YM, ZM), the one-wall far field plus the near-contact singular terms tapered off by
-    `approximate_taper` -- and those of the one-wall far field ``(M0 + M_Blake)^-1`` itself."""
-    f = plane_scalars(float(eps))
-    ff = far_field_scalars(float(eps), np.array([0.0, -1.0, 0.0]))
-    w = float(approximate_taper(eps))
-    for name in APPROXIMATE:
-        k = NAMES.index(name)
-        f[k] = ff[k] + w * f[k]
-    return f, ff
+_APPROX_IDX = [NAMES.index(name) for name in APPROXIMATE]
+
+
+def _plane_and_far_scalars(eps):
+    """(f_plane, f_ff), (11,) each for a float, (K, 11) for an array; unit radius: the scalar
+    functions used for a sphere at scaled gap ``eps`` from a wall -- the exact ones of
+    `wallsd.spherewall` and, for the approximate ones (XG, XM, YM, ZM), the one-wall far field
+    plus the near-contact singular terms tapered off by `approximate_taper` -- and those of the
+    one-wall far field ``(M0 + M_Blake)^-1`` itself."""
+    e = np.atleast_1d(np.asarray(eps, float))
+    f = plane_scalars(e)
+    ff = far_field_scalars(e)
+    w = approximate_taper(e)[:, None]
+    f[:, _APPROX_IDX] = ff[:, _APPROX_IDX] + w * f[:, _APPROX_IDX]
+    return (f, ff) if np.ndim(eps) else (f[0], ff[0])
 
 
 def plane_resistance_scalars(eps: float) -> np.ndarray:
@@ -161,12 +175,17 @@ def _scale(a: float) -> np.ndarray:
     return np.r_[np.full(3, np.sqrt(a)), np.full(8, a**1.5)]
 
 
-def _assemble(f: np.ndarray, a: float, d) -> np.ndarray:
-    """The (11, 11) resistance of radius ``a`` from unit-radius scalars ``f``, direction ``d``."""
+def _assemble(f: np.ndarray, a, d) -> np.ndarray:
+    """The (11, 11) resistance of radius ``a`` from unit-radius scalars ``f`` (11,), direction
+    ``d``; or (K, 11, 11) from f (K, 11) and radii a (K,)."""
     R = np.tensordot(f, basis_tensors(d), axes=1)
-    D = _scale(a)
-    R = D[:, None] * R * D[None, :]
-    return 0.5 * (R + R.T)
+    if np.ndim(f) == 1:
+        D = _scale(a)
+        R = D[:, None] * R * D[None, :]
+        return 0.5 * (R + R.T)
+    D = np.stack([_scale(x) for x in np.asarray(a, float)])
+    R = D[:, :, None] * R * D[:, None, :]
+    return 0.5 * (R + np.swapaxes(R, 1, 2))
 
 
 def plane_resistance(a: float, eps: float, d) -> np.ndarray:
@@ -179,21 +198,6 @@ def plane_resistance(a: float, eps: float, d) -> np.ndarray:
 def isolated_resistance(a: float) -> np.ndarray:
     """The isolated-sphere resistance (11, 11): 6 pi a, 8 pi a^3, (20/3) pi a^3 on the diagonal."""
     return np.diag(np.r_[np.full(3, 6 * np.pi * a), np.full(3, 8 * np.pi * a**3), np.full(5, 20 / 3 * np.pi * a**3)])
-
-
-def target_resistances(a: float, gaps, walls_in) -> tuple[np.ndarray, np.ndarray]:
-    """The near-wall self resistance (11, 11) a sphere is given -- the exact one-wall resistance
-    of each wall within the cutoff, superposed, ``R0 + sum_w (R_w - R0)`` -- and the same
-    superposition of the one-wall far fields ``(M0 + M_Blake)^-1`` (one Blake evaluation per
-    wall serves both)."""
-    R0 = isolated_resistance(a)
-    R, Rb = R0.copy(), R0.copy()
-    for w in walls_in:
-        d = np.array([0.0, -1.0, 0.0]) if w == 0 else np.array([0.0, 1.0, 0.0])
-        f, ff = _plane_and_far_scalars(float(gaps[w]))
-        R += _assemble(f, a, d) - R0
-        Rb += _assemble(ff, a, d) - R0
-    return R, Rb
 
 
 def blend(eps, cutoff: float):
@@ -244,16 +248,29 @@ def wall_correction(scene, dofs: DofMap, M: np.ndarray) -> np.ndarray:
     sel = np.asarray(dofs.local)
     m = dofs.per_sphere
     cutoff = float(scene.lubrication.wall_cutoff)
-    for i in np.unique(ii):
-        walls_in = ww[ii == i]
-        gaps = np.array([x[i, 1] - a[i], H - x[i, 1] - a[i]]) / a[i]
-        Rt, Rb = (R_[np.ix_(sel, sel)] for R_ in target_resistances(float(a[i]), gaps, walls_in))
-        blk = slice(i * m, (i + 1) * m)
-        Mi = M[blk, blk]
-        Rm = np.linalg.inv(0.5 * (Mi + Mi.T))
-        dR = Rt - Rm
-        w = float(blend(gaps[walls_in].min(), cutoff))
-        if w > 0:
-            dR += w * (Rm - Rb)
-        R[blk, blk] += dR
+    # one vectorised evaluation for every (sphere, wall) item, then the per-sphere superposition
+    f, ff = _plane_and_far_scalars(eps)
+    R0 = np.stack([isolated_resistance(float(r)) for r in a[ii]])
+    dT = np.empty((len(ii), 11, 11))
+    dB = np.empty((len(ii), 11, 11))
+    for w, d in ((0, (0.0, -1.0, 0.0)), (1, (0.0, 1.0, 0.0))):
+        k = ww == w
+        if k.any():
+            dT[k] = _assemble(f[k], a[ii[k]], d) - R0[k]
+            dB[k] = _assemble(ff[k], a[ii[k]], d) - R0[k]
+    spheres, inv = np.unique(ii, return_inverse=True)
+    S = len(spheres)
+    Rt = np.stack([isolated_resistance(float(r)) for r in a[spheres]])
+    Rb = Rt.copy()
+    np.add.at(Rt, inv, dT)
+    np.add.at(Rb, inv, dB)
+    Rt, Rb = Rt[:, sel][:, :, sel], Rb[:, sel][:, :, sel]
+    idx = spheres[:, None] * m + np.arange(m)[None, :]
+    Mi = M[idx[:, :, None], idx[:, None, :]]
+    Rm = np.linalg.inv(0.5 * (Mi + np.swapaxes(Mi, 1, 2)))
+    gmin = np.full(S, np.inf)
+    np.minimum.at(gmin, inv, eps)
+    w = blend(gmin, cutoff)[:, None, None]
+    dR = Rt - Rm + w * (Rm - Rb)
+    R[idx[:, :, None], idx[:, None, :]] += dR
     return 0.5 * (R + R.T)
