@@ -5,7 +5,10 @@ Cells: phi_A = 0.4 monolayers at H = 19.6 a (the classic cell's height), the per
 N (L = N pi / (phi_A H)); patch edge 1 a, growth 1.4, images 2; lubrication with spheres and
 walls. For each N: the far-field build (sphere-patch coupling and wall elimination; once per
 far-field refresh), then a solve with the far field cached (what multiple time stepping costs
-per step between refreshes), then the cholesky baseline. Usage: python benchmarks/scaling.py [N ...]
+per step between refreshes), then the cholesky baseline; ``--patches``: the 49-sphere classic cell
+with patch edges 1.5 to 0.5 a (the patch count at fixed N). A Heun step is two solves: with the far
+field rebuilt once per step (what refresh 0.1 a does in the classic cell) it costs one of each;
+between refreshes two cached solves. Usage: python benchmarks/scaling.py [N ...]
 """
 
 import os
@@ -25,46 +28,70 @@ from wallsd.experiments import couette_cell
 from wallsd.resistance import TIMINGS, FarFieldCache, reset_timings
 
 
-def main(ns):
-    couette_cell(4, 0.2, height=8.0)  # imports
-    print("| N | patches | walls s (once) | far-field build s | solve with cached far field s | split of the cached solve | "
-          "cho_factor(6N) s | build / cho | cached solve / cho | peak MiB |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
-    for n in ns:
-        sc = couette_cell(n, 0.4, height=19.6, seed=2, repulsion=(0.01, 227.0))
-        from wallsd.slit import walls_for_scene
+HEADER = ("| N | patch edge / growth | patches | walls s (once) | solve with a far-field build s | "
+          "solve with cached far field s | split of the cached solve | cho_factor(6N) s | build / cho | "
+          "cached solve / cho | Heun step, one build / cho | Heun step, cached / cho | peak MiB |\n"
+          "|---|---|---|---|---|---|---|---|---|---|---|---|---|")
 
-        tracemalloc.start()
-        t0 = time.perf_counter()
-        w = walls_for_scene(sc.walls)
-        w.patch_system_mirror
-        t_walls = time.perf_counter() - t0
-        far = FarFieldCache(1e9)
-        wallsd.solve(sc, far=far)  # compile + first build
-        far = FarFieldCache(1e9)
-        reset_timings()
-        t0 = time.perf_counter()
+
+def measure(n, patch_size=1.0, growth=1.4):
+    """One table row for n spheres with the given patch edge and growth."""
+    from wallsd import slit
+    from wallsd.slit import walls_for_scene
+
+    sc = couette_cell(n, 0.4, height=19.6, seed=2, repulsion=(0.01, 227.0), patch_size=patch_size,
+                      patch_growth=growth)
+    t0 = time.perf_counter()
+    w = walls_for_scene(sc.walls)
+    w.patch_system_mirror
+    t_walls = time.perf_counter() - t0
+    far = FarFieldCache(1e9)
+    wallsd.solve(sc, far=far)  # compile + first build
+    far = FarFieldCache(1e9)
+    reset_timings()
+    t0 = time.perf_counter()
+    wallsd.solve(sc, far=far)
+    t_build = time.perf_counter() - t0
+    reset_timings()
+    t0 = time.perf_counter()
+    for _ in range(3):
         wallsd.solve(sc, far=far)
-        t_build = time.perf_counter() - t0
-        reset_timings()
-        t0 = time.perf_counter()
-        for _ in range(3):
-            wallsd.solve(sc, far=far)
-        t_cached = (time.perf_counter() - t0) / 3
-        split = {k: v / 3 for k, v in TIMINGS.items()}
-        peak = tracemalloc.get_traced_memory()[1] / 2**20
-        tracemalloc.stop()
-        m = 6 * n
-        A = np.random.default_rng(0).normal(size=(m, m))
-        A = A @ A.T + m * np.eye(m)
-        t0 = time.perf_counter()
-        for _ in range(5):
-            sla.cho_factor(A)
-        t_cho = (time.perf_counter() - t0) / 5
-        s = ", ".join(f"{k} {v * 1e3:.1f} ms" for k, v in split.items())
-        print(f"| {n} | {w.n_patches} | {t_walls:.2f} | {t_build:.3f} | {t_cached:.4f} | {s} | {t_cho:.2e} | "
-              f"{t_build / t_cho:.0f} | {t_cached / t_cho:.1f} | {peak:.0f} |")
+    t_cached = (time.perf_counter() - t0) / 3
+    split = {k: v / 3 for k, v in TIMINGS.items()}
+    # peak memory in a separate pass (tracemalloc slows Python-bound code): walls built afresh,
+    # one solve with a far-field build
+    slit._walls_for.cache_clear()
+    tracemalloc.start()
+    w = walls_for_scene(sc.walls)
+    w.patch_system_mirror
+    wallsd.solve(sc, far=FarFieldCache(1e9))
+    peak = tracemalloc.get_traced_memory()[1] / 2**20
+    tracemalloc.stop()
+    slit._walls_for.cache_clear()
+    m = 6 * n
+    A = np.random.default_rng(0).normal(size=(m, m))
+    A = A @ A.T + m * np.eye(m)
+    t0 = time.perf_counter()
+    for _ in range(5):
+        sla.cho_factor(A)
+    t_cho = (time.perf_counter() - t0) / 5
+    s = ", ".join(f"{k} {v * 1e3:.1f} ms" for k, v in split.items())
+    return (f"| {n} | {patch_size:g} / {growth:g} | {w.n_patches} | {t_walls:.2f} | {t_build:.3f} | {t_cached:.4f} | "
+            f"{s} | {t_cho:.2e} | {t_build / t_cho:.0f} | {t_cached / t_cho:.1f} | "
+            f"{(t_build + t_cached) / t_cho:.0f} | {2 * t_cached / t_cho:.1f} | {peak:.0f} |")
+
+
+def main(ns, patches=False):
+    couette_cell(4, 0.2, height=8.0)  # imports
+    print(HEADER)
+    if patches:  # the classic cell's 49 spheres, finer and finer walls
+        for edge, growth in ((1.5, 1.5), (1.0, 1.4), (0.7, 1.3), (0.5, 1.3)):
+            print(measure(49, edge, growth), flush=True)
+        return
+    for n in ns:
+        print(measure(n), flush=True)
 
 
 if __name__ == "__main__":
-    main([int(a) for a in sys.argv[1:]] or [25, 49, 100, 200])
+    args = sys.argv[1:]
+    main([int(a) for a in args if a != "--patches"] or [25, 49, 100, 200], patches="--patches" in args)

@@ -9,7 +9,7 @@ _KERNELS = pathlib.Path(__file__).resolve().parents[1] / "wallsd" / "_kernels"
 _HASH = hashlib.sha1(b"".join(p.read_bytes() for p in sorted(_KERNELS.glob("*.py")))).hexdigest()[:12]
 os.environ.setdefault("NUMBA_CACHE_DIR", str(_KERNELS.parents[1] / ".numba_cache" / _HASH))
 # OpenBLAS spin time (see wallsd/__init__.py), before numpy is imported here
-os.environ.setdefault("OPENBLAS_THREAD_TIMEOUT", "4")
+os.environ.setdefault("OPENBLAS_THREAD_TIMEOUT", "20")
 # the on-disk cache of factored patch systems: inside the checkout, not the user's ~/.cache
 os.environ.setdefault("WALLSD_CACHE_DIR", str(_KERNELS.parents[1] / ".numba_cache" / "patch_systems"))
 

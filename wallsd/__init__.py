@@ -13,16 +13,17 @@ Public API (stable names):
 
 Reduced units: sphere radius a = 1, viscosity mu = 1 (see ARCHITECTURE.md).
 
-Import wallsd before numpy (or export ``OPENBLAS_THREAD_TIMEOUT=4`` yourself): by default
-OpenBLAS's worker threads spin for about 2^28 cycles after every call, which starves the numba
-parallel assembly that follows (measured: the sphere-patch assembly twice as slow, the whole
-classic-cell run 1.3 times); wallsd sets a short spin time when it is imported first. A value
+Import wallsd before numpy (or export ``OPENBLAS_THREAD_TIMEOUT=20`` yourself): by default
+OpenBLAS's worker threads spin for about 2^28 cycles (~0.1 s) after every call, which starves the
+numba parallel assembly that follows (measured: the sphere-patch assembly twice as slow); wallsd
+sets 2^20 cycles when it is imported first (classic cell to t = 20: 4.0 s with the default, 2.1 s
+with 20, 2.3 s with 4, where waking the threads for every small factorisation costs). A value
 you set wins.
 """
 
 import os as _os
 
-_os.environ.setdefault("OPENBLAS_THREAD_TIMEOUT", "4")
+_os.environ.setdefault("OPENBLAS_THREAD_TIMEOUT", "20")
 
 from .errors import MeshError, OverlapError, SceneError, SolverError, WallsdError
 from .mobility import GrandMatrix, grand_mobility

@@ -65,9 +65,9 @@ def pair_corrections(x1, a1, x2, a2, dofs_local: np.ndarray, level: str) -> np.n
 
 
 def lubrication_correction(positions: np.ndarray, radii: np.ndarray, dofs: DofMap, cutoff: float,
-                           period: float | None = None) -> np.ndarray:
+                           period: float | None = None, out: np.ndarray | None = None) -> np.ndarray:
     """Dense (n, n) sum over pairs with ``xi < cutoff`` of ``R2B - R2B_inf``, laid out by
-    ``dofs``.
+    ``dofs``; added into ``out`` (n, n) in place and returned when given (no dense temporary).
 
     Raises
     ------
@@ -77,7 +77,7 @@ def lubrication_correction(positions: np.ndarray, radii: np.ndarray, dofs: DofMa
         a close pair's radius ratio is outside the tabulated range `RATIO_RANGE`.
     """
     n = dofs.size
-    R = np.zeros((n, n))
+    R = np.zeros((n, n)) if out is None else out
     i, j, rvec, r, xi = near_pairs(positions, radii, cutoff, period)
     if len(i) == 0:
         return R

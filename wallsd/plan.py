@@ -128,7 +128,7 @@ def make_plan(scene: Scene, *, route: str | None = None) -> Plan:
         npatch = sw.n_patches
         mode = f"set force (shear stress {w.shear_stress:g})" if w.set_force else "set velocity"
         if sym == "monolayer" and sw.mirror_map is not None:
-            unk = f"{sw.mirror_basis.shape[1]} even patch unknowns (mirror pairs)"
+            unk = f"{len(sw.mirror_pairs[0])} even patch unknowns (mirror pairs)"
         else:
             unk = f"{3 * npatch} patch unknowns"
         terms.append(f"patch walls ({npatch} patches, {unk}, eliminated; images |n| <= {w.images}"

@@ -230,11 +230,11 @@ class FarFieldCache:
         return self._Minv
 
 
-def _lubrication(scene: Scene, dofs: DofMap) -> np.ndarray:
+def _lubrication(scene: Scene, dofs: DofMap, out: np.ndarray) -> np.ndarray:
     from .lubrication import lubrication_correction
 
     return lubrication_correction(scene.spheres.positions, scene.spheres.radii, dofs, scene.lubrication.cutoff,
-                                  _period(scene))
+                                  _period(scene), out=out)
 
 
 def resistance_matrix(scene: Scene, plan: Plan | None = None, far: FarFieldCache | None = None) -> np.ndarray:
@@ -252,12 +252,12 @@ def resistance_matrix(scene: Scene, plan: Plan | None = None, far: FarFieldCache
         R = far.inverse(scene, plan.dofs).copy()
     if scene.lubrication is not None:
         with _timed("lubrication"):
-            R += _lubrication(scene, plan.dofs)
+            _lubrication(scene, plan.dofs, out=R)
         if scene.walls is not None and scene.lubrication.walls:
             from .wall_lubrication import wall_correction
 
             with _timed("wall_lubrication"):
-                R += wall_correction(scene, plan.dofs, M)
+                wall_correction(scene, plan.dofs, M, out=R)
     return R
 
 

@@ -260,27 +260,48 @@ class SlitWalls:
         return out
 
     @cached_property
-    def mirror_basis(self):
-        """(3P, Pe) orthonormal basis of patch-force vectors even under z -> -z (f_x, f_y even,
-        f_z odd) and the (3, 2) neutrality rows kept (x, y): z forces of even vectors sum to 0."""
+    def mirror_pairs(self):
+        """The even (monolayer) patch modes in index form, one per column of `mirror_basis`:
+        (i1, i2, w1, w2), column k = w1[k] e_{i1[k]} + w2[k] e_{i2[k]} over the 3P patch-force
+        entries (f_x, f_y even, f_z odd under z -> -z; a self-mirrored patch keeps f_x, f_y with
+        i2 = i1, w2 = 0)."""
         mp = self.mirror_map
-        P = len(mp)
-        cols = []
-        for p in range(P):
+        i1, i2, w1, w2 = [], [], [], []
+        r = 1.0 / np.sqrt(2.0)
+        for p in range(len(mp)):
             q = mp[p]
             if q < p:
                 continue
-            for c in range(3):
-                v = np.zeros(3 * P)
+            for c in range(2 if q == p else 3):
+                i1.append(3 * p + c)
                 if q == p:
-                    if c == 2:
-                        continue  # a self-mirrored patch has no even f_z
-                    v[3 * p + c] = 1.0
+                    i2.append(3 * p + c)
+                    w1.append(1.0)
+                    w2.append(0.0)
                 else:
-                    v[3 * p + c] = 1.0 / np.sqrt(2)
-                    v[3 * q + c] = (1.0 if c < 2 else -1.0) / np.sqrt(2)
-                cols.append(v)
-        return np.array(cols).T
+                    i2.append(3 * q + c)
+                    w1.append(r)
+                    w2.append(r if c < 2 else -r)
+        return (np.array(i1, dtype=np.int64), np.array(i2, dtype=np.int64), np.array(w1), np.array(w2))
+
+    @cached_property
+    def mirror_basis(self):
+        """(3P, Pe) orthonormal basis of patch-force vectors even under z -> -z (f_x, f_y even,
+        f_z odd) and the (3, 2) neutrality rows kept (x, y): z forces of even vectors sum to 0.
+        Dense, for inspection; the solver uses the index form `mirror_pairs`."""
+        i1, i2, w1, w2 = self.mirror_pairs
+        T = np.zeros((3 * self.n_patches, len(i1)))
+        k = np.arange(len(i1))
+        T[i1, k] += w1
+        T[i2, k] += w2
+        return T
+
+    def _mirror_project(self, W: np.ndarray) -> np.ndarray:
+        """``T^T W T`` for T = `mirror_basis`, by gathering rows and columns (two entries per
+        column of T) instead of dense products."""
+        i1, i2, w1, w2 = self.mirror_pairs
+        A = W[:, i1] * w1 + W[:, i2] * w2
+        return w1[:, None] * A[i1] + w2[:, None] * A[i2]
 
     @cached_property
     def mirror_reduction(self):
@@ -307,14 +328,13 @@ class SlitWalls:
     def patch_system_mirror(self):
         """`patch_system` restricted to the even (monolayer) patch modes, with x, y neutrality
         (factors cached on disk like `patch_system`)."""
-        T = self.mirror_basis
         npch = 3 * self.n_patches
         Bp = np.zeros((npch, 2))
         Bp[0::3, 0] = 1.0
         Bp[1::3, 1] = 1.0
-        Be = T.T @ Bp
-
-        return self._factored("mirror", lambda: T.T @ self.patch_matrix @ T, Be)
+        i1, i2, w1, w2 = self.mirror_pairs
+        Be = w1[:, None] * Bp[i1] + w2[:, None] * Bp[i2]
+        return self._factored("mirror", lambda: self._mirror_project(self.patch_matrix), Be)
 
     def patch_arrays(self):
         """(rects (P, 4), ys (P,)): bottom patches first, then top."""

@@ -227,7 +227,7 @@ def near_wall_items(scene, cutoff: float):
     return ii, ww, gaps[ii, ww]
 
 
-def wall_correction(scene, dofs: DofMap, M: np.ndarray) -> np.ndarray:
+def wall_correction(scene, dofs: DofMap, M: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
     """Dense (n, n) particle-wall corrections of a scene between walls, laid out by ``dofs``:
     for each sphere within the cutoff of a wall, in its diagonal block,
 
@@ -236,9 +236,10 @@ def wall_correction(scene, dofs: DofMap, M: np.ndarray) -> np.ndarray:
     where ``M`` is the far-field (wall-corrected) grand mobility the resistance is built from,
     ``M_ii`` its diagonal block (the patch model's own lone-sphere far field), ``R_target,Blake``
     the same superposition of one-wall far fields, and ``w`` the `blend` weight of the smallest
-    gap (module docstring)."""
+    gap (module docstring). Added into ``out`` (n, n) in place and returned when given (the
+    correction is block diagonal: no dense temporary)."""
     n = dofs.size
-    R = np.zeros((n, n))
+    R = np.zeros((n, n)) if out is None else out
     ii, ww, eps = near_wall_items(scene, float(scene.lubrication.wall_cutoff))
     if len(ii) == 0:
         return R
@@ -272,5 +273,5 @@ def wall_correction(scene, dofs: DofMap, M: np.ndarray) -> np.ndarray:
     np.minimum.at(gmin, inv, eps)
     w = blend(gmin, cutoff)[:, None, None]
     dR = Rt - Rm + w * (Rm - Rb)
-    R[idx[:, :, None], idx[:, None, :]] += dR
-    return 0.5 * (R + R.T)
+    R[idx[:, :, None], idx[:, None, :]] += 0.5 * (dR + np.swapaxes(dR, 1, 2))
+    return R

@@ -63,3 +63,13 @@ def test_patch_system_cholesky_route_equals_saddle_point_lu():
     # a patch block that is not positive definite falls back to the LU of K
     Wbad = W - 2 * np.abs(np.linalg.eigvalsh(W)).max() * np.eye(n) * (np.arange(n) == 0)
     assert PatchSystem(Wbad, B).method == "lu"
+
+
+def test_mirror_projection_by_index_equals_dense_basis():
+    """The even-mode patch block T^T W T gathered through `SlitWalls.mirror_pairs` equals the
+    dense product with `mirror_basis` (which is orthonormal)."""
+    w = graded_walls(6.0, 5.0, 3.0, 1.0, 1.5)
+    T = w.mirror_basis
+    assert np.allclose(T.T @ T, np.eye(T.shape[1]), atol=1e-14)
+    W = w.patch_matrix
+    assert np.allclose(w._mirror_project(W), T.T @ W @ T, rtol=1e-13, atol=1e-15 * np.abs(W).max())
