@@ -232,12 +232,23 @@ def write(out: Path, append: bool = False):
     print("\n".join(lines))
 
 
+def _warm_up():
+    """Compile the numba kernels (or load them from the cache) outside every timed figure."""
+    from wallsd.experiments import couette_cell, shear
+
+    w = graded_walls(6.0, 6.0, 3.0, 1.5, 1.5)
+    for layout in (DofMap(1, "FTS", "none"), DofMap(1, "FTS", "monolayer")):
+        wall_corrected_mobility(np.array([[3.0, 3.0, 0.0]]), np.ones(1), layout, w)
+    shear(couette_cell(4, 0.2, height=8.0, duration=1.0, patch_size=1.5, patch_growth=1.5))
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--quick", action="store_true", help="fewer settings (a few minutes)")
     p.add_argument("--out", default="docs/report")
     p.add_argument("--dynamic-only", action="store_true", help="only the dynamic part (tables replaced in the report)")
     a = p.parse_args(argv)
+    _warm_up()
     t0 = time.perf_counter()
     if not a.dynamic_only:
         static_patches(a.quick)

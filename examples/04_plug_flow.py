@@ -5,10 +5,11 @@ Nondimensionalization: a = 1, mu = 1, top-wall speed dU = 1 (bottom at rest), ti
 walls, weak repulsion (F0 = 0.01, tau = 227), sheared to t = 100 (about 9 strain units). The
 seed reports that the middle of such a cell locks into a plug moving at dU/2 with sheared layers
 at the walls; the particle velocity profile across the gap is accumulated over the run and
-compared with the linear Couette profile. Our run (README) shows layers sliding over each other
-with a profile close to linear, *not* a clear plug over 9 strain units: an open question of this
-reproduction (longer runs, other seeds, the repulsion strength). About 80 s here;
-``smoke=True``: a few steps.
+compared with the linear Couette profile. Our runs show layers sliding over each other with a
+profile close to linear, *not* the seed's plug, for every start and wall variant tried
+(`benchmarks/plug_flow.py` and the README: random and lattice starts, particle-wall
+lubrication off, coarse patches, runs to 35 strain units): an open question of this
+reproduction. About 15 s here; ``smoke=True``: a few steps.
 """
 
 from pathlib import Path
