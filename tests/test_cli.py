@@ -204,7 +204,7 @@ def test_killed_run_leaves_a_readable_file_and_resumes(tmp_path):
     h5 = tmp_path / "pair.h5"
     t0 = time.time()
     while time.time() - t0 < 300 and p.poll() is None:
-        time.sleep(0.1)
+        time.sleep(0.02)
         if h5.exists():
             try:
                 with h5py.File(h5, "r", locking=False) as f:
@@ -212,6 +212,7 @@ def test_killed_run_leaves_a_readable_file_and_resumes(tmp_path):
                         break
             except Exception:
                 pass
+    assert p.poll() is None, "the run ended before it could be killed (no frames seen in time)"
     p.send_signal(signal.SIGKILL)
     p.wait()
     import wallsd

@@ -888,11 +888,12 @@ def default_scene() -> Scene:
     two-sphere and particle-wall lubrication; a weak short-range repulsion (F0 = 0.01,
     tau = 227) so that pairs squeezed for long times do not reach round-off gaps; patch walls of
     edge 1.0 a growing by 1.4 out to |z| = 2H, images |n| <= 2; Heun steps dt <= 1 (tolerance
-    1e-3 a) to t = 200 with the far field refreshed every 0.1 a of relative motion (multiple
-    time stepping: measured to cost < 1e-4 a in the positions, benchmarks/couette.py).
-    About 2.5 minutes on a 2-core machine (measured 2026-12-15: 478 steps, 150 s).
+    1e-3 a) to t = 1000 -- the seed's whole viscosity trace -- with the far field refreshed every
+    0.1 a of relative motion (multiple time stepping: measured to cost < 1e-4 a in the positions,
+    benchmarks/couette.py). About 3.5 minutes on a 2-core machine (measured 2026-12-15: 2519
+    steps, 209 s; the same run as example 03).
     """
     from .experiments import couette_cell
 
-    return couette_cell(49, 0.4, seed=1, duration=200.0, dt=1.0, far_field_refresh=0.1, repulsion=(0.01, 227.0),
+    return couette_cell(49, 0.4, seed=1, duration=1000.0, dt=1.0, far_field_refresh=0.1, repulsion=(0.01, 227.0),
                         output="wallsd_default.h5", name="classic-couette-cell")
