@@ -311,18 +311,11 @@ class SlitWalls:
         patch q of p exactly as to p with f_z reversed, and the even column of the pair is
         sqrt(2) times p's column (p's own column for a self-mirrored patch). ``patches`` (K,)
         the representatives, ``columns`` (Pe,) indices into their 3K columns, ``scale`` (Pe,)."""
-        mp = self.mirror_map
-        reps, cols, scale = [], [], []
-        for p in range(len(mp)):
-            q = mp[p]
-            if q < p:
-                continue
-            k = len(reps)
-            reps.append(p)
-            for c in range(2 if q == p else 3):
-                cols.append(3 * k + c)
-                scale.append(1.0 if q == p else np.sqrt(2.0))
-        return np.array(reps, dtype=np.int64), np.array(cols, dtype=np.int64), np.array(scale)
+        i1, i2, w1, w2 = self.mirror_pairs
+        reps, rank = np.unique(i1 // 3, return_inverse=True)  # i1 ascending: one rank per patch p
+        cols = 3 * rank + i1 % 3
+        scale = np.where(w2 == 0.0, 1.0, np.sqrt(2.0))
+        return reps.astype(np.int64), cols.astype(np.int64), scale
 
     @cached_property
     def patch_system_mirror(self):

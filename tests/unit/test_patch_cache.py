@@ -73,3 +73,19 @@ def test_mirror_projection_by_index_equals_dense_basis():
     assert np.allclose(T.T @ T, np.eye(T.shape[1]), atol=1e-14)
     W = w.patch_matrix
     assert np.allclose(w._mirror_project(W), T.T @ W @ T, rtol=1e-13, atol=1e-15 * np.abs(W).max())
+
+
+def test_mirror_reduction_rows_equal_the_even_mode_projection():
+    """For spheres in the plane z = 0 the monolayer rows coupled to one patch per mirror pair
+    (`SlitWalls.mirror_reduction`) give exactly ``M_sp @ mirror_basis`` of the full patch set."""
+    from wallsd.slit import sphere_patch_coupling
+
+    w = graded_walls(6.0, 5.0, 3.0, 1.0, 1.5)
+    pos = np.array([[1.0, 1.3, 0.0], [3.2, 4.1, 0.0]])
+    d = DofMap(2, "FTS", "monolayer")
+    _, full = sphere_patch_coupling(pos, np.ones(2), d, w)
+    reps, cols, scale = w.mirror_reduction
+    _, half = sphere_patch_coupling(pos, np.ones(2), d, w, patches=reps)
+    ref = full @ w.mirror_basis
+    assert len(reps) <= 0.6 * w.n_patches  # 3 of 5 z-strips here (the middle one is its own mirror)
+    assert np.allclose(half[:, cols] * scale, ref, rtol=1e-13, atol=1e-15 * np.abs(ref).max())
