@@ -109,6 +109,7 @@ class H5Writer:
         self.resume = resume
         self.has_s = plan.dofs.has_stresslets
         self.f = None  # opened at the first frame, i.e. after the first successful solve
+        self._frames = None  # the frame datasets by name, once the file is open
         if not self.path.parent.exists():
             from ..errors import SceneError
 
@@ -163,12 +164,14 @@ class H5Writer:
             self._open()
         if state.step % self.every:
             return
-        g = self.f["frames"]
+        if self._frames is None:  # dataset handles, looked up once
+            self._frames = {name: self.f["frames"][name] for name in self.f["frames"]}
+        g = self._frames
         t = g["time"].shape[0]
         if t and g["step"][t - 1] >= state.step:  # already written (resumed run)
             return
-        for name in g:
-            g[name].resize(t + 1, axis=0)
+        for d in g.values():
+            d.resize(t + 1, axis=0)
         g["time"][t] = state.time
         g["step"][t] = state.step
         g["positions"][t] = state.positions
