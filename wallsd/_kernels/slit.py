@@ -72,15 +72,24 @@ def patch_patch_block(P, yP, Q, yQ, shift, gx, gw, out, Qs, r, t):
 
 
 @njit(cache=True)
+def _balanced_row(k, n):
+    """Row for loop index k of a triangular (q >= p) loop over n rows, interleaving short and
+    long rows (0, n-1, 1, n-2, ...) so that contiguous chunks of k carry equal work."""
+    return k // 2 if k % 2 == 0 else n - 1 - k // 2
+
+
+@njit(cache=True, parallel=True)
 def assemble_patch_patch(rects, ys, L, M, gx, gw, out, r0):
-    """out[r0 + 3p + i, r0 + 3q + j] = sum over images of the patch-patch blocks."""
+    """out[r0 + 3p + i, r0 + 3q + j] = sum over images of the patch-patch blocks. Threads over
+    rows p (pairs q >= p, mirrored): blocks (p, q) and (q, p) are written by row p's thread only."""
     P = rects.shape[0]
-    blk = np.empty((3, 3))
-    acc = np.empty((3, 3))
-    Qs = np.empty(4)
-    r = np.empty(3)
-    t = np.empty((3, 3))
-    for p in range(P):
+    for k in prange(P):
+        p = _balanced_row(k, P)
+        blk = np.empty((3, 3))
+        acc = np.empty((3, 3))
+        Qs = np.empty(4)
+        r = np.empty(3)
+        t = np.empty((3, 3))
         for q in range(p, P):
             acc[:, :] = 0.0
             for n in range(-M, M + 1):
@@ -249,7 +258,8 @@ def assemble_sphere_sphere(pos, radii, local, L, M, out):
     b >= a, mirrored): the blocks (a, b) and (b, a) are written by row a's thread only."""
     n = pos.shape[0]
     m = local.shape[0]
-    for a in prange(n):
+    for k in prange(n):
+        a = _balanced_row(k, n)
         B, blk, e, EF, US, EL, ES = pair_scratch()
         acc = np.empty((11, 11))
         xb = np.empty(3)
