@@ -5,7 +5,7 @@ Cells: phi_A = 0.4 monolayers at H = 19.6 a (the classic cell's height), the per
 N (L = N pi / (phi_A H)); patch edge 1 a, growth 1.4, images 2; lubrication with spheres and
 walls. For each N: the far-field build (sphere-patch coupling and wall elimination; once per
 far-field refresh), then a solve with the far field cached (what multiple time stepping costs
-per step between refreshes), then the cholesky baseline; ``--patches``: the 49-sphere classic cell
+per step between refreshes), then the cholesky baseline, each the best of several repetitions; ``--patches``: the 49-sphere classic cell
 with patch edges 1.5 to 0.5 a (the patch count at fixed N). A Heun step is two solves: with the far
 field rebuilt once per step (what refresh 0.1 a does in the classic cell) it costs one of each;
 between refreshes two cached solves. Usage: python benchmarks/scaling.py [N ...]
@@ -45,19 +45,23 @@ def measure(n, patch_size=1.0, growth=1.4):
     w = walls_for_scene(sc.walls)
     w.patch_system_mirror
     t_walls = time.perf_counter() - t0
-    far = FarFieldCache(1e9)
-    wallsd.solve(sc, far=far)  # compile + first build
-    far = FarFieldCache(1e9)
-    reset_timings()
-    t0 = time.perf_counter()
-    wallsd.solve(sc, far=far)
-    t_build = time.perf_counter() - t0
-    reset_timings()
-    t0 = time.perf_counter()
-    for _ in range(3):
+    wallsd.solve(sc, far=FarFieldCache(1e9))  # compile + first build
+    # best of several (the machine is shared and noisy): builds with a fresh cache each time,
+    # then solves with the far field cached
+    t_build = np.inf
+    for _ in range(3 if n <= 200 else 1):
+        far = FarFieldCache(1e9)
+        t0 = time.perf_counter()
         wallsd.solve(sc, far=far)
-    t_cached = (time.perf_counter() - t0) / 3
-    split = {k: v / 3 for k, v in TIMINGS.items()}
+        t_build = min(t_build, time.perf_counter() - t0)
+    t_cached, split = np.inf, {}
+    for _ in range(5):
+        reset_timings()
+        t0 = time.perf_counter()
+        wallsd.solve(sc, far=far)
+        t = time.perf_counter() - t0
+        if t < t_cached:
+            t_cached, split = t, dict(TIMINGS)
     # peak memory in a separate pass (tracemalloc slows Python-bound code): walls built afresh,
     # one solve with a far-field build
     slit._walls_for.cache_clear()
@@ -71,10 +75,11 @@ def measure(n, patch_size=1.0, growth=1.4):
     m = 6 * n
     A = np.random.default_rng(0).normal(size=(m, m))
     A = A @ A.T + m * np.eye(m)
-    t0 = time.perf_counter()
-    for _ in range(5):
+    t_cho = np.inf
+    for _ in range(7):
+        t0 = time.perf_counter()
         sla.cho_factor(A)
-    t_cho = (time.perf_counter() - t0) / 5
+        t_cho = min(t_cho, time.perf_counter() - t0)
     s = ", ".join(f"{k} {v * 1e3:.1f} ms" for k, v in split.items())
     return (f"| {n} | {patch_size:g} / {growth:g} | {w.n_patches} | {t_walls:.2f} | {t_build:.3f} | {t_cached:.4f} | "
             f"{s} | {t_cho:.2e} | {t_build / t_cho:.0f} | {t_cached / t_cho:.1f} | "
