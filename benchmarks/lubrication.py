@@ -22,7 +22,6 @@ import wallsd  # noqa: F401  (first, before numpy: it sets OpenBLAS's spin time,
 import numpy as np
 import scipy.linalg as sla
 
-import wallsd
 from wallsd.dofs import DofMap
 from wallsd.forces import near_pairs
 from wallsd.lubrication import lubrication_correction, pair_corrections

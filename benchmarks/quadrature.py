@@ -17,7 +17,6 @@ import time
 import wallsd  # noqa: F401  (first, before numpy: it sets OpenBLAS's spin time, see wallsd/__init__.py)
 import numpy as np
 
-import wallsd
 from wallsd import slit
 from wallsd.experiments import couette_cell
 from wallsd.plan import make_plan

@@ -36,7 +36,6 @@ from pathlib import Path
 import wallsd  # noqa: F401  (first, before numpy: it sets OpenBLAS's spin time, see wallsd/__init__.py)
 import numpy as np
 
-import wallsd
 from wallsd.dofs import DofMap
 from wallsd.slit import graded_walls, wall_corrected_mobility
 

@@ -23,7 +23,6 @@ import wallsd  # noqa: F401  (first, before numpy: it sets OpenBLAS's spin time,
 import numpy as np
 import scipy.linalg as sla
 
-import wallsd
 from wallsd.experiments import couette_cell
 from wallsd.resistance import TIMINGS, FarFieldCache, reset_timings
 

@@ -24,7 +24,6 @@ import time
 import wallsd  # noqa: F401  (first, before numpy: it sets OpenBLAS's spin time, see wallsd/__init__.py)
 import numpy as np
 
-import wallsd
 from wallsd.resistance import TIMINGS, reset_timings
 from wallsd.wall_lubrication import basis_tensors, plane_scalars
 

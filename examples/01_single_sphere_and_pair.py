@@ -9,7 +9,6 @@ of centres (1 - 15/(4 r^4) far away, Batchelor 1976). Runs in well under a secon
 import wallsd  # noqa: F401  (first, before numpy: it sets OpenBLAS's spin time, see wallsd/__init__.py)
 import numpy as np
 
-import wallsd
 
 
 def main(smoke: bool = False) -> dict:

@@ -244,8 +244,6 @@ def wall_correction(scene, dofs: DofMap, M: np.ndarray, out: np.ndarray | None =
     if len(ii) == 0:
         return R
     a = scene.spheres.radii
-    x = scene.spheres.positions
-    H = float(scene.walls.height)
     sel = np.asarray(dofs.local)
     m = dofs.per_sphere
     cutoff = float(scene.lubrication.wall_cutoff)
