@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import SceneError, WallsdError
-from .io.vtk import _clusters_for, _frame_indices, import_pyvista, read_run, sphere_glyphs
+from .io.vtk import frames_to_write, import_pyvista, read_run, sphere_glyphs
 
 __all__ = ["render_frames", "offscreen_problem", "plot_trace", "plot_profile", "add_render_arguments",
            "cli_render", "main_render", "add_vtk_arguments", "cli_vtk", "main_vtk", "COLOR_BY"]
@@ -189,12 +189,7 @@ def render_frames(run_path, out_dir, *, frames=None, every: int = 1, size=(800, 
         raise SceneError(f"color_by: expected one of {', '.join(map(repr, COLOR_BY))}, got {color_by!r}")
     if color_by == "cluster" and clusters is None:
         raise SceneError("color_by='cluster' needs clusters= (integer labels per sphere)")
-    run = read_run(run_path)
-    idx = _frame_indices(run.n_frames, every, frames)
-    labels = _clusters_for(clusters, run, idx)
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    stem = name or Path(run_path).stem
+    run, idx, labels, out, stem = frames_to_write(run_path, out_dir, every, frames, clusters, name)
     r = run.radii
     speeds = np.linalg.norm(run.velocities[idx], axis=-1)
     vmax = float(speeds.max()) if speeds.size else 0.0

@@ -249,7 +249,10 @@ def wall_correction(scene, dofs: DofMap, M: np.ndarray, out: np.ndarray | None =
     cutoff = float(scene.lubrication.wall_cutoff)
     # one vectorised evaluation for every (sphere, wall) item, then the per-sphere superposition
     f, ff = _plane_and_far_scalars(eps)
-    R0 = np.stack([isolated_resistance(float(r)) for r in a[ii]])
+    spheres, inv = np.unique(ii, return_inverse=True)
+    S = len(spheres)
+    R0s = np.stack([isolated_resistance(float(r)) for r in a[spheres]])
+    R0 = R0s[inv]
     dT = np.empty((len(ii), 11, 11))
     dB = np.empty((len(ii), 11, 11))
     for w, d in ((0, (0.0, -1.0, 0.0)), (1, (0.0, 1.0, 0.0))):
@@ -257,10 +260,8 @@ def wall_correction(scene, dofs: DofMap, M: np.ndarray, out: np.ndarray | None =
         if k.any():
             dT[k] = _assemble(f[k], a[ii[k]], d) - R0[k]
             dB[k] = _assemble(ff[k], a[ii[k]], d) - R0[k]
-    spheres, inv = np.unique(ii, return_inverse=True)
-    S = len(spheres)
-    Rt = np.stack([isolated_resistance(float(r)) for r in a[spheres]])
-    Rb = Rt.copy()
+    Rt = R0s.copy()
+    Rb = R0s.copy()
     np.add.at(Rt, inv, dT)
     np.add.at(Rb, inv, dB)
     Rt, Rb = Rt[:, sel][:, :, sel], Rb[:, sel][:, :, sel]

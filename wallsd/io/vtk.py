@@ -394,6 +394,17 @@ def read_pvd(path) -> list[dict]:
     return out
 
 
+def frames_to_write(run_path, out_dir, every, frames, clusters, name):
+    """What `write_vtk` and `wallsd.render.render_run` start from: (run, frame indices, cluster
+    labels per written frame or None, output folder (created), file stem)."""
+    run = read_run(run_path)
+    idx = _frame_indices(run.n_frames, every, frames)
+    labels = _clusters_for(clusters, run, idx)
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    return run, idx, labels, out, name or Path(run_path).stem
+
+
 def write_vtk(run_path, out_dir, *, every: int = 1, frames=None, clusters=None, name: str | None = None) -> Path:
     """Write a run file's frames as VTK files for ParaView; returns the path of the .pvd.
 
@@ -411,12 +422,7 @@ def write_vtk(run_path, out_dir, *, every: int = 1, frames=None, clusters=None, 
     The files and their arrays are listed in this module's docstring. Parts in the .pvd: 0
     spheres, 1 bottom wall, 2 top wall; the static wall files are listed at every time step.
     """
-    run = read_run(run_path)
-    idx = _frame_indices(run.n_frames, every, frames)
-    cluster = _clusters_for(clusters, run, idx)
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    stem = name or Path(run_path).stem
+    run, idx, cluster, out, stem = frames_to_write(run_path, out_dir, every, frames, clusters, name)
     walls = run_walls(run)
     entries = []
     static_walls = None
