@@ -18,9 +18,11 @@ Layout::
     /frames/wall_velocities (T, 2, 3)   [velocity] bottom/top (walls only)
     /frames/shear_rate, sigma_xy, eta_wall, eta_stresslet, N1, N2  (T,)  rheology per frame
                           (walls only; `wallsd.rheology`; the last three at FTS level)
-    /checkpoint           attrs: time, step, dt (next adaptive step, NaN for Euler); datasets
-                          positions (N, 3) and far_ref (N, 3, multiple time stepping only),
-                          rewritten every step
+    /checkpoint           dataset state (3 + 6N,): time, step, dt (next adaptive step, NaN for
+                          Euler), positions (N, 3), far_ref (N, 3; NaN without multiple time
+                          stepping), rewritten every step in one write -- what resume reads, so a
+                          run killed mid-checkpoint resumes from a consistent state; mirrored for
+                          readers as attrs time, step, dt and datasets positions, far_ref
 
 The checkpoint lets `wallsd run --resume` continue exactly where an interrupted run stopped.
 """
@@ -153,7 +155,9 @@ class H5Writer:
             for name in OBSERVABLES if self.has_s else OBSERVABLES[:3]:
                 g.create_dataset(name, (0,), maxshape=(None,), dtype="f8", chunks=(256,))
         c = self.f.create_group("checkpoint")
-        c.create_dataset("positions", data=np.asarray(scene.spheres.positions))
+        x0 = np.asarray(scene.spheres.positions, float)
+        c.create_dataset("state", data=_pack_state(x0, 0.0, 0, None, None))
+        c.create_dataset("positions", data=x0)
         c.attrs["time"] = 0.0
         c.attrs["step"] = 0
         self.f.flush()
@@ -201,6 +205,9 @@ class H5Writer:
         if self.f is None:
             self._open()
         c = self.f["checkpoint"]
+        # the packed record first, in one write: a kill before the flush below leaves either the
+        # old or the new state there, never positions of one step with the step count of another
+        c["state"][...] = _pack_state(state.positions, state.time, state.step, state.dt, state.far_ref)
         c["positions"][...] = state.positions
         c.attrs["time"] = state.time
         c.attrs["step"] = state.step
@@ -231,11 +238,32 @@ def _open_run_file(path):
     return f
 
 
+def _pack_state(positions, time, step, dt, far_ref) -> np.ndarray:
+    """The checkpoint record (3 + 6N,): time, step, dt, positions, far_ref (NaN where absent)."""
+    x = np.asarray(positions, float)
+    far = np.full(x.shape, np.nan) if far_ref is None else np.asarray(far_ref, float)
+    return np.concatenate([[float(time), float(step), np.nan if dt is None else float(dt)], x.ravel(), far.ravel()])
+
+
+def _checkpoint_fields(c):
+    """(positions, time, step, dt or None, far_ref or None) of a checkpoint group; files from
+    before the packed record are read from the attrs and datasets."""
+    if "state" in c:
+        v = np.array(c["state"])
+        n = (len(v) - 3) // 6
+        x, far = v[3:3 + 3 * n].reshape(n, 3), v[3 + 3 * n:].reshape(n, 3)
+        dt = float(v[2])
+        return (x, float(v[0]), int(round(v[1])), dt if np.isfinite(dt) else None,
+                None if np.isnan(far).all() else far)
+    dt = float(c.attrs.get("dt", np.nan))
+    return (np.array(c["positions"]), float(c.attrs["time"]), int(c.attrs["step"]),
+            dt if np.isfinite(dt) else None, np.array(c["far_ref"]) if "far_ref" in c else None)
+
+
 def read_checkpoint(path):
     """(positions, time, step) stored in a run file's checkpoint."""
     with _open_run_file(path) as f:
-        c = f["checkpoint"]
-        return np.array(c["positions"]), float(c.attrs["time"]), int(c.attrs["step"])
+        return _checkpoint_fields(f["checkpoint"])[:3]
 
 
 def read_state(path):
@@ -244,11 +272,7 @@ def read_state(path):
     from ..integrate import State
 
     with _open_run_file(path) as f:
-        c = f["checkpoint"]
-        dt = float(c.attrs.get("dt", np.nan))
-        far = np.array(c["far_ref"]) if "far_ref" in c else None
-        return State(np.array(c["positions"]), float(c.attrs["time"]), int(c.attrs["step"]),
-                     None if not np.isfinite(dt) else dt, far)
+        return State(*_checkpoint_fields(f["checkpoint"]))
 
 
 def resume_key(scene_dict: dict) -> dict:
