@@ -2,11 +2,19 @@
 
     wallsd run [SCENE.toml] [--output F] [--steps N] [--resume | --overwrite] [--quiet]
     wallsd plan [SCENE.toml]      print the plan (terms, unknowns, cost)
-    wallsd check SCENE.toml       validate a scene file
+    wallsd check SCENE.toml       validate a scene file (every check a run makes before its first step)
+    wallsd cache [info|clear]     the on-disk cache of factored patch systems
+    ... and report, render, vtk, mesh, validate, sweep (``wallsd -h``)
 
-With no scene, ``wallsd run`` runs the built-in default scene (`wallsd.default_scene`) and
-writes ``wallsd_default.h5`` in the working directory (overwriting an earlier default run).
-Exit codes: 0 success, 2 bad input (scene, overlap), 3 solver failure.
+With no scene, ``wallsd run`` runs the built-in default scene (`wallsd.scene.default_scene`) and
+writes ``wallsd_default.h5`` in the working directory. An existing output file is never
+replaced silently: pass ``--overwrite`` (or ``--resume`` to continue it).
+
+Exit codes (`EXIT_CODES`): 0 success; 1 a sweep finished with failed members; 2 bad input
+(scene, mesh, options, an existing output file; also an overlap in the input configuration);
+3 the computation failed (a solver failure, or an overlap the integrator could not avoid during
+a run: the file keeps every frame written); 130 interrupted (Ctrl-C): every frame written and
+the last checkpoint are kept, ``--resume`` continues.
 """
 
 from __future__ import annotations
@@ -18,7 +26,40 @@ import sys
 import time
 from pathlib import Path
 
-from .errors import SceneError, SolverError, WallsdError
+from .errors import OverlapError, SceneError, SolverError, WallsdError
+
+#: The exit codes of `main` and what each means.
+EXIT_CODES = {0: "success", 1: "a sweep finished with failed members", 2: "bad input",
+              3: "the computation failed (solver failure, or an overlap during a run)", 130: "interrupted (Ctrl-C)"}
+
+
+class RunFailed(WallsdError):
+    """A run stopped part way (exit 3): what happened and what the output file keeps."""
+
+
+def _resume_hint(args, out: Path) -> str:
+    cmd = ["wallsd", "run"] + ([str(args.scene)] if args.scene is not None else [])
+    cmd += [f"--set {x}" for x in (args.set or [])]
+    if args.output is not None:
+        cmd += ["--output", str(out)]
+    return " ".join(cmd + ["--resume"])
+
+
+def _kept(out: Path) -> str:
+    """What a stopped run left in its output file."""
+    import h5py
+
+    if not out.is_file():
+        return f"nothing was written ({out} is created at the first frame)"
+    try:
+        with h5py.File(out, "r", locking=False) as f:
+            n = int(f["frames/time"].shape[0]) if "frames/time" in f else 0
+        from .io.hdf5 import read_state
+
+        st = read_state(out)
+        return f"{out} holds {n} frames and the checkpoint of step {st.step} (t = {st.time:.6g})"
+    except Exception as exc:  # the message must not fail: report what could not be read
+        return f"{out} exists but could not be read back ({type(exc).__name__}: {exc})"
 
 
 def _scene(path, overrides=None):
@@ -36,7 +77,8 @@ def _scene(path, overrides=None):
 
 def _cmd_run(args) -> int:
     from .io.hdf5 import H5Writer, read_scene_dict, read_state, resume_key
-    from .simulation import ProgressWriter, Simulation
+    from .progress import ProgressWriter
+    from .simulation import Simulation
 
     scene = _scene(args.scene, args.set)
     run = scene.run
@@ -56,7 +98,7 @@ def _cmd_run(args) -> int:
                 "scene (only [run] steps, the output path and the name may change) or write to a new --output"
             )
         state = read_state(out)
-    elif out.exists() and not (args.overwrite or args.scene is None):
+    elif out.exists() and not args.overwrite:
         raise SceneError(
             f"output file {str(out)!r} exists; pass --resume to continue that run, --overwrite "
             "to replace it, or --output to write elsewhere"
@@ -70,7 +112,15 @@ def _cmd_run(args) -> int:
         writers.append(ProgressWriter(run.steps, duration=run.duration))
     sim.writers = writers
     t0 = time.perf_counter()
-    final = sim.run()
+    try:
+        final = sim.run()
+    except KeyboardInterrupt:
+        print(f"\nwallsd: interrupted at step {sim.state.step} (t = {sim.state.time:.6g}); {_kept(out)}; "
+              f"continue with: {_resume_hint(args, out)}", file=sys.stderr)
+        return 130
+    except OverlapError as exc:
+        raise RunFailed(f"the run stopped at step {sim.state.step} (t = {sim.state.time:.6g}): {exc}; "
+                        f"{_kept(out)}") from None
     if not args.quiet:
         print(
             f"wallsd: done, {final.step} steps to t = {final.time:.6g} in "
@@ -116,8 +166,24 @@ def _cmd_plan(args) -> int:
 
 
 def _cmd_check(args) -> int:
-    sc = _scene(args.scene, args.set)
-    print(f"{args.scene}: ok ({sc.n_spheres} spheres)")
+    from .simulation import preflight
+
+    sc = _scene(args.scene, args.set)  # the scene's own checks (Scene validates on construction)
+    plan = preflight(sc)  # and those a run makes before its first step (plan, walls and meshes)
+    print(f"{args.scene}: ok ({sc.n_spheres} spheres, {plan.problem} problem, {plan.n_unknowns} unknowns)")
+    return 0
+
+
+def _cmd_cache(args) -> int:
+    from . import diskcache
+
+    if args.action == "clear":
+        d = diskcache.cache_dir()
+        n, freed = diskcache.clear()
+        where = "off (WALLSD_CACHE_DIR=off)" if d is None else str(d)
+        print(f"wallsd cache: removed {n} entries ({freed / 2**20:.1f} MB) from {where}")
+    else:
+        print(diskcache.info())
     return 0
 
 
@@ -143,6 +209,9 @@ def build_parser() -> argparse.ArgumentParser:
     for q in (r, pl, c):
         q.add_argument("--set", action="append", default=[], metavar="TABLE.KEY=VALUE",
                        help="override a scene entry (TOML value), e.g. --set walls.height=20 --set run.duration=50")
+    ca = sub.add_parser("cache", help="show (info) or empty (clear) the on-disk cache of factored patch systems")
+    ca.add_argument("action", nargs="?", choices=("info", "clear"), default="info")
+    ca.set_defaults(func=_cmd_cache)
     ms = sub.add_parser("mesh", help="generate a graded wall patch mesh, or inspect/validate one")
     ms.add_argument("file", nargs="?", help="mesh file to inspect (meshio formats, e.g. .vtu)")
     ms.add_argument("--wall-y", type=float, default=None, help="inspect: the wall plane y (default: from the file)")
@@ -255,7 +324,14 @@ def _cmd_report(args) -> int:
         g = f["frames"]
         t = np.array(g["time"])
         keep = t >= args.skip
-        print(f"{args.run}: {len(t)} frames, t = {t[0]:.4g} .. {t[-1]:.4g}" if len(t) else f"{args.run}: no frames")
+        if not keep.any():
+            print(f"{args.run}: no frames at t >= {args.skip:g}" + (f" (the run ends at t = {t[-1]:.4g})" if len(t) else ""))
+            return 0
+        used = t[keep]
+        skipped = f" ({len(t) - len(used)} earlier frames skipped)" if len(used) < len(t) else ""
+        print(f"{args.run}: {len(used)} frames, t = {used[0]:.4g} .. {used[-1]:.4g}{skipped}")
+        print("(error bars: standard error of block means; 'blocks' = how many blocks, each longer than the "
+              "series' correlation time)")
         names = [n for n in OBSERVABLES if n in g]
         if not names:
             print("no rheology in this file (a scene without walls)")
@@ -314,6 +390,12 @@ def main(argv=None) -> int:
     logging.basicConfig(level=logging.DEBUG if args.verbose else logging.WARNING, format="%(levelname)s %(name)s: %(message)s")
     try:
         return args.func(args)
+    except KeyboardInterrupt:
+        print("\nwallsd: interrupted", file=sys.stderr)
+        return 130
+    except RunFailed as exc:
+        print(f"wallsd: run failed: {exc}", file=sys.stderr)
+        return 3
     except SolverError as exc:
         print(f"wallsd: solver error: {exc}", file=sys.stderr)
         return 3

@@ -167,7 +167,7 @@ def shear(scene: Scene, *, writers=(), record_every: int = 1, cluster_gap: float
     Parameters
     ----------
     scene : Scene with [walls] (e.g. from `couette_cell`); its [run] sets the length
-    writers : extra writers (e.g. `wallsd.io.hdf5.H5Writer`, `wallsd.simulation.ProgressWriter`)
+    writers : extra writers (e.g. `wallsd.io.hdf5.H5Writer`, `wallsd.progress.ProgressWriter`)
     record_every : record every this many steps
     cluster_gap : [a] surface gap (sphere-sphere and sphere-wall) below which spheres are
         connected, for ``largest_cluster`` and ``spanning``

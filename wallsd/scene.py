@@ -562,9 +562,9 @@ class Scene:
                 i = int(np.nonzero((x < 0) | (x >= self.walls.period))[0][0])
                 raise SceneError(f"[spheres] positions: sphere {i} has x = {x[i]:.6g}, outside the period "
                                  f"0 <= x < {self.walls.period:g}; wrap it into the cell")
-            if self.spheres.fixed.any():
-                raise SceneError("[spheres] fixed: prescribed sphere motion between walls is not supported yet; "
-                                 "use free spheres")
+            # fixed spheres (prescribed motion) are checked like the free ones above: inside the
+            # walls, in the near region, in the period; a prescribed velocity with a y component
+            # that would carry one into a wall is stopped by the integrator (wallsd.integrate)
             from .forces import near_pairs
 
             i, j, _, _, xi = near_pairs(self.spheres.positions, self.spheres.radii, 1e-300, self.walls.period)
@@ -572,6 +572,16 @@ class Scene:
                 k = int(np.argmin(xi))
                 raise SceneError(f"spheres {i[k]} and {j[k]} overlap across the periodic boundary x = 0 / x = "
                                  f"{self.walls.period:g} (scaled gap {xi[k]:.3g}); move them apart")
+        if self.lubrication is not None and self.spheres.n > 1:
+            from .lubrication import RATIO_RANGE
+
+            r = self.spheres.radii
+            ratio = float(r.max() / r.min())
+            if ratio > RATIO_RANGE[1] * (1 + 1e-12):
+                raise SceneError(
+                    f"[spheres] radii: radius ratio {ratio:.4g} (largest/smallest) with [lubrication] on; two-sphere "
+                    f"lubrication is tabulated for size ratios {RATIO_RANGE[0]:g} to {RATIO_RANGE[1]:g} (any two "
+                    "spheres may come close during a run); keep the radii within that ratio or remove [lubrication]")
         if self.numerics.symmetry == "monolayer" and not is_monolayer(self):
             raise SceneError(
                 "[numerics] symmetry = 'monolayer' needs all centres at z = 0, no external force "

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import logging
-import sys
 import time as _time
 from dataclasses import replace
 
@@ -32,43 +31,17 @@ def finished(run, time: float, step: int, target: int | None = None) -> bool:
     return step >= (run.steps if target is None else target)
 
 
-class ProgressWriter:
-    """A one-line progress bar on a stream (the CLI's stderr), refreshed at most every 0.2 s."""
+def preflight(scene: Scene):
+    """Every check a run makes before its first step, without the heavy work: the scene is
+    already validated on construction; here the plan is made and the walls are meshed (mesh
+    files read and checked, the patch-count limit applied; nothing is factored). ``wallsd check``
+    and `Simulation` both call this. Returns the Plan."""
+    plan = make_plan(scene)
+    if scene.walls is not None:
+        from .slit import walls_for_scene
 
-    def __init__(self, total: int, stream=None, width: int = 30, duration: float | None = None):
-        self.total = max(total, 1)
-        self.duration = duration
-        self.stream = stream or sys.stderr
-        self.width = width
-        self._last = 0.0
-        self._t0 = _time.perf_counter()
-
-    def frame(self, state, solution) -> None:
-        now = _time.perf_counter()
-        if self.duration is not None:
-            frac = min(state.time / self.duration, 1.0)
-            done = state.time >= self.duration * (1 - 1e-12)
-            where = f"t = {state.time:.4g}/{self.duration:g}  step {state.step}"
-        else:
-            frac = min(state.step / self.total, 1.0)
-            done = state.step >= self.total
-            where = f"step {state.step}/{self.total}  t = {state.time:.4g}"
-        if now - self._last < 0.2 and not done:
-            return
-        self._last = now
-        bar = "#" * int(frac * self.width)
-        el = now - self._t0
-        eta = el * (1 - frac) / frac if frac > 0 else float("nan")
-        self.stream.write(f"\r[{bar:<{self.width}}] {where}  elapsed {el:.0f} s  ETA {eta:.0f} s   ")
-        if done:
-            self.stream.write("\n")
-        self.stream.flush()
-
-    def checkpoint(self, state) -> None:
-        pass
-
-    def close(self) -> None:
-        pass
+        walls_for_scene(scene.walls)
+    return plan
 
 
 class Simulation:
@@ -78,13 +51,13 @@ class Simulation:
     ----------
     scene : Scene
     writers : list of objects with ``frame(state, solution)``, ``checkpoint(state)`` and
-        ``close()`` (e.g. `wallsd.io.hdf5.H5Writer`, `ProgressWriter`)
+        ``close()`` (e.g. `wallsd.io.hdf5.H5Writer`, `wallsd.progress.ProgressWriter`)
     state : State or None, start from here (resume) instead of the scene's positions
     """
 
     def __init__(self, scene: Scene, writers=(), state: State | None = None):
         self.scene = scene
-        self.plan = make_plan(scene)
+        self.plan = preflight(scene)
         self.writers = list(writers)
         self.state = state or State(np.array(scene.spheres.positions), 0.0, 0)
         self.last_solution = None

@@ -31,6 +31,7 @@ import numpy as np
 import scipy.linalg as sla
 
 from ._kernels.slit import assemble_patch_patch, assemble_sphere_patch, assemble_sphere_sphere
+from . import diskcache
 from .dofs import DofMap
 from .errors import MeshError
 from .geometry import SlitCell
@@ -42,7 +43,8 @@ from .walls import PatchMesh, graded_edges, strip_mesh
 PATCH_PATCH_GAUSS = 2
 
 
-#: Factored patch systems up to this size are cached on disk (`cache_dir`).
+#: Factored patch systems up to this size are cached on disk (`wallsd.diskcache`; the folder bound
+#: WALLSD_CACHE_MAX_MB applies as well).
 CACHE_MAX_BYTES = 512 * 2**20
 
 
@@ -57,16 +59,6 @@ def _kernel_hash() -> str:
 
 
 _KERNEL_HASH = _kernel_hash()
-
-
-def cache_dir():
-    """Folder of the on-disk cache of factored patch systems: ``$WALLSD_CACHE_DIR``, else
-    ``$XDG_CACHE_HOME/wallsd`` or ``~/.cache/wallsd``; ``WALLSD_CACHE_DIR=off`` disables it."""
-    env = os.environ.get("WALLSD_CACHE_DIR")
-    if env is not None:
-        return None if env.strip().lower() in ("", "off", "none", "0") else Path(env)
-    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
-    return Path(base) / "wallsd"
 
 
 #: Sphere-patch quadrature: distance thresholds (in patch diagonals) below which 6, 4, 3 and 2
@@ -211,24 +203,26 @@ class SlitWalls:
 
     def _factored(self, kind: str, build, B: np.ndarray) -> PatchSystem:
         """The `PatchSystem` of the patch block ``build()`` with constraint rows B, its factors
-        from the on-disk cache when possible (`cache_dir`)."""
-        d = cache_dir()
+        from the on-disk cache when possible (`wallsd.diskcache`)."""
+        d = diskcache.cache_dir()
         path = None if d is None else d / f"patch_{kind}_{self._cache_key(kind)}.npz"
         if path is not None and path.is_file():
             try:
                 with np.load(path) as z:
                     f = (str(z["method"]),) + tuple(z[k] for k in ("a", "piv") if k in z)
+                diskcache.touch(path)
                 return PatchSystem(None, B, f)
             except Exception:
                 pass  # unreadable cache entry: rebuild and overwrite
         ps = PatchSystem(build(), B)
         f = ps.factors
-        if path is not None and f[1].nbytes <= CACHE_MAX_BYTES:
+        if path is not None and f[1].nbytes <= min(CACHE_MAX_BYTES, diskcache.max_bytes()):
             try:
                 d.mkdir(parents=True, exist_ok=True)
                 tmp = path.with_name(path.name + f".{os.getpid()}.tmp.npz")
                 np.savez(tmp, method=f[0], a=f[1], **({"piv": f[2]} if len(f) > 2 else {}))
                 os.replace(tmp, path)
+                diskcache.prune(d, keep=path)
             except OSError:
                 pass  # a read-only or full cache directory only costs speed
         return ps
@@ -237,7 +231,7 @@ class SlitWalls:
     def patch_system(self):
         """The `PatchSystem` of the patch-patch block W_pp and the neutrality rows B_p, factored
         once (it does not depend on the spheres); the factors are cached on disk keyed by a hash
-        of the walls (`cache_dir`)."""
+        of the walls (`wallsd.diskcache`)."""
         P = self.n_patches
         Bp = np.zeros((3 * P, 3))
         for c in range(3):

@@ -1,4 +1,4 @@
-"""The on-disk cache of factored patch systems (wallsd.slit.cache_dir)."""
+"""The on-disk cache of factored patch systems (wallsd.diskcache, used by wallsd.slit)."""
 
 import numpy as np
 
@@ -30,6 +30,70 @@ def test_cache_off(tmp_path, monkeypatch):
     monkeypatch.setenv("WALLSD_CACHE_DIR", "off")
     _M(graded_walls(6.0, 10.0, 12.0, 1.0, 1.5))
     assert not list(tmp_path.iterdir())
+
+
+def _entry(folder, name, size, mtime):
+    import os
+
+    p = folder / f"patch_{name}.npz"
+    p.write_bytes(b"x" * size)
+    os.utime(p, (mtime, mtime))
+    return p
+
+
+def test_prune_removes_least_recently_used_first_and_keeps_other_files(tmp_path):
+    from wallsd import diskcache
+
+    a = _entry(tmp_path, "a", 1000, 100.0)
+    b = _entry(tmp_path, "b", 1000, 200.0)
+    c = _entry(tmp_path, "c", 1000, 300.0)
+    other = tmp_path / "notes.txt"
+    other.write_bytes(b"y" * 5000)
+    diskcache.touch(a)  # a read now: the most recently used
+    removed = diskcache.prune(tmp_path, limit=2000)
+    assert removed == [b]
+    assert a.exists() and c.exists() and not b.exists() and other.exists()
+    assert diskcache.prune(tmp_path, limit=2000) == []  # fits: nothing more
+    # the entry just written is never removed, even when it alone exceeds the bound
+    assert set(diskcache.prune(tmp_path, limit=0, keep=a)) == {c}
+    assert a.exists()
+
+
+def test_clear_and_info(tmp_path, monkeypatch):
+    from wallsd import diskcache
+
+    monkeypatch.setenv("WALLSD_CACHE_DIR", str(tmp_path))
+    monkeypatch.setenv("WALLSD_CACHE_MAX_MB", "1.5")
+    _entry(tmp_path, "a", 700, 1.0)
+    _entry(tmp_path, "b", 300, 2.0)
+    inf = diskcache.info()
+    assert (inf.folder, inf.n_entries, inf.total_bytes, inf.limit_bytes) == (tmp_path, 2, 1000, int(1.5 * 2**20))
+    assert "2 factored patch systems" in str(inf)
+    assert diskcache.clear() == (2, 1000)
+    assert diskcache.info().n_entries == 0
+    monkeypatch.setenv("WALLSD_CACHE_MAX_MB", "lots")
+    import pytest
+
+    from wallsd.errors import SceneError
+
+    with pytest.raises(SceneError, match="WALLSD_CACHE_MAX_MB: expected a number"):
+        diskcache.max_bytes()
+
+
+def test_cache_bound_applies_when_walls_are_factored(tmp_path, monkeypatch):
+    # a bound below one entry: the factors are not written at all (the run only loses speed)
+    monkeypatch.setenv("WALLSD_CACHE_DIR", str(tmp_path))
+    monkeypatch.setenv("WALLSD_CACHE_MAX_MB", "0.001")
+    _M(graded_walls(6.0, 10.0, 12.0, 1.0, 1.5))
+    assert not list(tmp_path.glob("patch_*.npz"))
+    # room for one entry: a second set of walls evicts the first
+    monkeypatch.setenv("WALLSD_CACHE_MAX_MB", "100")
+    _M(graded_walls(6.0, 10.0, 12.0, 1.0, 1.5))
+    (first,) = tmp_path.glob("patch_*.npz")
+    monkeypatch.setenv("WALLSD_CACHE_MAX_MB", str(1.5 * first.stat().st_size / 2**20))
+    _M(graded_walls(6.0, 10.0, 12.0, 1.0, 1.5, images=3))  # same size, another key
+    left = list(tmp_path.glob("patch_*.npz"))
+    assert len(left) == 1 and left[0] != first
 
 
 def test_patch_system_cholesky_route_equals_saddle_point_lu():

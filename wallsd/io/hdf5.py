@@ -45,29 +45,32 @@ from .. import __version__
 OBSERVABLES = ("shear_rate", "sigma_xy", "eta_wall", "eta_stresslet", "N1", "N2")
 
 
-def _toml_value(v) -> str:
-    if isinstance(v, bool):
-        return "true" if v else "false"
+def _plain(v):
+    """Scene-dict values as the built-in types tomli-w writes (numpy scalars and arrays to
+    Python numbers and lists; None entries dropped, TOML has no null)."""
+    if isinstance(v, dict):
+        return {k: _plain(x) for k, x in v.items() if x is not None}
+    if isinstance(v, np.ndarray):
+        return _plain(v.tolist())
+    if isinstance(v, (list, tuple)):
+        return [_plain(x) for x in v]
+    if isinstance(v, (bool, np.bool_)):
+        return bool(v)
     if isinstance(v, (int, np.integer)):
-        return str(int(v))
+        return int(v)
     if isinstance(v, (float, np.floating)):
-        return repr(float(v))
+        return float(v)
     if isinstance(v, str):
-        return json.dumps(v)  # a JSON string is a valid TOML basic string
-    if isinstance(v, (list, tuple, np.ndarray)):
-        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+        return v
     raise TypeError(f"cannot write {type(v).__name__} as TOML")
 
 
 def to_toml(d: dict) -> str:
-    """A scene dict (`Scene.to_dict`: scalars, lists, one level of tables) as TOML text that
-    `wallsd.load_scene` reads back."""
-    lines = [f"{k} = {_toml_value(v)}" for k, v in d.items() if not isinstance(v, dict)]
-    for k, v in d.items():
-        if isinstance(v, dict):
-            lines.append(f"\n[{k}]")
-            lines += [f"{kk} = {_toml_value(vv)}" for kk, vv in v.items() if vv is not None]
-    return "\n".join(lines) + "\n"
+    """A scene dict (`Scene.to_dict`) as TOML text (written by tomli-w) that `wallsd.load_scene`
+    reads back."""
+    import tomli_w
+
+    return tomli_w.dumps(_plain(d))
 
 
 def versions() -> str:
