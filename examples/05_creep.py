@@ -3,7 +3,11 @@
 Nondimensionalization: a = 1, mu = 1; the stress is sigma = mu dU0/H with dU0 = 1 the wall
 speed the particle-free cell would reach, so time is in a/dU0. The wall velocity is an output of
 every solve (set force, `wallsd.solve`); with spheres the suspension is more viscous and the wall
-moves slower, U/dU0 = 1/eta_r at each instant. ``smoke=True``: 9 spheres, a few steps.
+moves slower, U/dU0 = 1/eta_r at each instant. As in the seed's classic runs a weak repulsion
+(F0 = 0.01, tau = 227: a range of about a/227) keeps the gaps open: without it lubrication alone
+lets two spheres squeeze to the gap floor and the run stops with an OverlapError (at t ~ 75 for
+this start). 25 spheres to t = 200: about 2 minutes here (see benchmarks/examples_full.py);
+``smoke=True``: 9 spheres, a few steps.
 """
 
 from pathlib import Path
@@ -18,6 +22,7 @@ def main(smoke: bool = False, out_dir: str | Path = "examples_output") -> dict:
 
     H = math.sqrt(n * math.pi / phi)
     sc = couette_cell(n, phi, shear_stress=1.0 / H, seed=4, duration=2.0 if smoke else 200.0, dt=0.5,
+                      repulsion=(0.01, 227.0),
                       patch_size=1.5 if smoke else 1.0, far_field_refresh=0.0 if smoke else 0.25)
     res = shear(sc)
     a = res.arrays()

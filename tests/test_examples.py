@@ -58,3 +58,15 @@ def test_example_05(tmp_path):
     # set force: sigma = eta_r mu U / H with sigma H = 1, so U_wall eta_r = 1 at every instant
     assert np.allclose(out["wall_velocity"] * out["eta_wall"], 1.0, rtol=1e-10)
     assert np.all(out["wall_velocity"] < 1.0)
+
+
+@pytest.mark.slow
+def test_every_example_runs_in_full(tmp_path):
+    """Before a release: every example's full run (``main(smoke=False)``) ends without error
+    (benchmarks/examples_full.py; about 10 minutes here, see docs/accuracy-and-speed.md)."""
+    import importlib.util as _u
+
+    spec = _u.spec_from_file_location("examples_full", EX.parent / "benchmarks" / "examples_full.py")
+    mod = _u.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    assert mod.main(["--out", str(tmp_path)]) == 0

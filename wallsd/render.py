@@ -6,7 +6,9 @@ Rendering needs no display: on Linux without ``DISPLAY`` VTK's EGL render window
 variable is already set); any other offscreen VTK build (OSMesa) works through the same variable.
 `offscreen_problem` tells, in a subprocess that cannot crash the caller, whether it works.
 
-The plot helpers import matplotlib lazily; it is the optional extra ``wallsd[plot]``.
+The plot helpers import matplotlib lazily; it is the optional extra ``wallsd[plot]``. Movies
+(`render_movie`, ``wallsd render --movie``) import imageio and imageio-ffmpeg lazily, the extra
+``wallsd[movie]``.
 
 Command-line entry points (wired into ``wallsd`` by `wallsd.cli`): `add_render_arguments` +
 `cli_render`, `add_vtk_arguments` + `cli_vtk`, and the standalone `main_render` / `main_vtk`.
@@ -23,9 +25,9 @@ from pathlib import Path
 import numpy as np
 
 from .errors import SceneError, WallsdError
-from .io.vtk import frames_to_write, import_pyvista, read_run, sphere_glyphs
+from .io.vtk import _frame_indices, frames_to_write, import_pyvista, read_run, sphere_glyphs
 
-__all__ = ["render_frames", "offscreen_problem", "plot_trace", "plot_profile", "add_render_arguments",
+__all__ = ["render_frames", "render_movie", "default_frames", "periodic_images", "offscreen_problem", "plot_trace", "plot_profile", "add_render_arguments",
            "cli_render", "main_render", "add_vtk_arguments", "cli_vtk", "main_vtk", "COLOR_BY"]
 
 COLOR_BY = ("speed", "cluster", "none")
@@ -47,6 +49,8 @@ _PALETTE = np.array([
 SPHERE_COLOR = (0.85, 0.33, 0.10)
 WALL_COLOR = (0.55, 0.60, 0.70)
 ARROW_COLOR = (0.05, 0.05, 0.05)
+#: dashed lines at the periodic cell's ends x = 0 and x = L
+CELL_EDGE_COLOR = (0.35, 0.35, 0.35)
 
 
 def _viridis_values(n: int = 256) -> np.ndarray:
@@ -130,18 +134,79 @@ def _check_size(size) -> tuple[int, int]:
     return w, h
 
 
+DEFAULT_FRAME_COUNT = 5
+#: formats `render_movie` writes, by file suffix
+MOVIE_SUFFIXES = (".mp4", ".mov", ".mkv", ".gif")
+_MOVIE_HINT = "pip install 'wallsd[movie]' (or pip install imageio imageio-ffmpeg)"
+
+
+def default_frames(n: int, count: int = DEFAULT_FRAME_COUNT) -> list[int]:
+    """The frames drawn when none are asked for: the first, the last and ``count - 2`` evenly
+    spaced between them (every frame when the run has at most ``count``)."""
+    n, count = int(n), int(count)
+    if n <= count:
+        return list(range(n))
+    if count < 2:
+        return [n - 1][:max(count, 0)]
+    return sorted({int(k * (n - 1) / (count - 1) + 0.5) for k in range(count)})
+
+
+def _selected_frames(n: int, frames, every: int, movie: bool):
+    """``frames`` for `frames_to_write`: None (default) -> `default_frames` for pictures when
+    ``every`` is 1, all frames for a movie or with a stride; "all" -> all."""
+    if isinstance(frames, str):
+        if frames.strip().lower() != "all":
+            raise SceneError(f"frames: expected 'all', an int or a list of frame indices, got {frames!r}")
+        return None
+    if frames is None and not movie and every == 1:
+        return default_frames(n)
+    return frames
+
+
+def periodic_images(positions, radii, period):
+    """The spheres plus the periodic images (x shifted by multiples of ``period``) of those that
+    cross x = 0 or x = L, i.e. everything to draw in the cell 0 <= x <= L once the picture is
+    clipped to it.
+
+    Parameters
+    ----------
+    positions : (N, 3) [length]; x is first wrapped into [0, L)
+    radii : (N,) or scalar [length]
+    period : L [length], or None (no periodic cell: the spheres unchanged)
+
+    Returns (M, 3) positions and (M,) int ``source``, the index of the sphere each one shows
+    (M >= N, the N spheres first, in order)."""
+    pos = np.array(positions, float).reshape(-1, 3)
+    n = len(pos)
+    r = np.broadcast_to(np.asarray(radii, float), (n,))
+    src = np.arange(n)
+    if period is None or n == 0:
+        return pos, src
+    L = float(period)
+    pos[:, 0] = np.mod(pos[:, 0], L)
+    kmax = int(np.ceil(float(r.max()) / L))
+    extra_p, extra_i = [pos], [src]
+    for k in range(-kmax, kmax + 1):
+        if k == 0:
+            continue
+        x = pos[:, 0] + k * L
+        hit = (x - r < L) & (x + r > 0.0)
+        if hit.any():
+            q = pos[hit].copy()
+            q[:, 0] = x[hit]
+            extra_p.append(q)
+            extra_i.append(src[hit])
+    return np.concatenate(extra_p), np.concatenate(extra_i)
+
+
 def _view_box(run, idx, arrow_scale: float = 0.0):
-    """(x0, x1, y0, y1) of what the camera must show: the cell between walls, else the spheres
-    and the tips of their arrows."""
+    """(x0, x1, y0, y1) of what the camera must show: the cell between walls (the picture is
+    clipped to 0 <= x <= L), else the spheres and the tips of their arrows."""
     H, L = run.height, run.period
     r = run.radii
     if H is not None:
-        x0, x1, y0, y1 = 0.0, L, 0.0, H
-        p = run.positions[idx]
-        x0 = min(x0, float((p[..., 0] - r).min()))
-        x1 = max(x1, float((p[..., 0] + r).max()))
         pad = 0.06 * max(L, H)
-        return x0 - pad, x1 + pad, y0 - pad, y1 + pad
+        return -pad, L + pad, -pad, H + pad
     p = run.positions[idx]
     tips = p + arrow_scale * run.velocities[idx]
     x0 = min(float((p[..., 0] - r).min()), float(tips[..., 0].min()))
@@ -152,6 +217,163 @@ def _view_box(run, idx, arrow_scale: float = 0.0):
     return x0 - pad, x1 + pad, y0 - pad, y1 + pad
 
 
+def _label_layout(h: int) -> tuple[int, int]:
+    """(font size, margin) of the time label [pixels] for an image ``h`` pixels high."""
+    return max(10, int(round(0.035 * h))), max(4, int(round(0.015 * h)))
+
+
+def _camera(box, w: int, h: int, *, colorbar: bool, label: bool):
+    """(cx, cy, parallel scale) of the camera looking along -z: the box fills the image left of
+    the colour bar (the left 84 % with one) and below the time label's strip (with a label)."""
+    x0, x1, y0, y1 = box
+    frac = 0.84 if colorbar else 1.0
+    font, margin = _label_layout(h)
+    top = int(round(1.3 * font)) + 2 * margin if label else 0
+    ppw = min(frac * w / (x1 - x0), (h - top) / (y1 - y0))  # pixels per length
+    cx = 0.5 * (x0 + x1) + 0.5 * (1.0 - frac) * w / ppw
+    cy = 0.5 * (y0 + y1) + 0.5 * top / ppw
+    return cx, cy, 0.5 * h / ppw
+
+
+def world_to_pixel(camera, w: int, h: int, x, y):
+    """(column, row from the top) [pixels] of the point (x, y) in an image of the `_camera`."""
+    cx, cy, scale = camera
+    ppw = 0.5 * h / scale
+    return 0.5 * w + (np.asarray(x) - cx) * ppw, 0.5 * h - (np.asarray(y) - cy) * ppw
+
+
+def _dashes(x: float, y0: float, y1: float, z: float, n: int = 24):
+    """A dashed vertical line x = const from y0 to y1 (n dashes) as line segments."""
+    pv = import_pyvista()
+    s = np.linspace(y0, y1, 2 * n)
+    pts = np.column_stack([np.full(len(s), x), s, np.full(len(s), z)])
+    lines = np.column_stack([np.full(n, 2), np.arange(0, 2 * n, 2), np.arange(1, 2 * n, 2)]).ravel()
+    return pv.PolyData(pts, lines=lines)
+
+
+def _check_render_args(size, color_by, clusters):
+    w, h = _check_size(size)
+    if color_by not in COLOR_BY:
+        raise SceneError(f"color_by: expected one of {', '.join(map(repr, COLOR_BY))}, got {color_by!r}")
+    if color_by == "cluster" and clusters is None:
+        raise SceneError("color_by='cluster' needs clusters= (integer labels per sphere)")
+    return w, h
+
+
+def _drawn_frames(run, idx, labels, *, size, color_by, arrows, arrow_scale, background, show_time, resolution):
+    """Generator: renders the frames ``idx`` of ``run`` one after the other in one offscreen
+    plotter and yields (frame index, plotter) once each is rendered (the caller screenshots it)."""
+    w, h = size
+    r = run.radii
+    speeds = np.linalg.norm(run.velocities[idx], axis=-1)
+    vmax = float(speeds.max()) if speeds.size else 0.0
+    if arrow_scale is None:
+        arrow_scale = 2.0 * float(r.mean()) / vmax if vmax > 0 else 0.0
+    elif not (np.isfinite(arrow_scale) and arrow_scale >= 0):
+        raise SceneError(f"arrow_scale: expected a number >= 0, got {arrow_scale!r}")
+    draw_arrows = bool(arrows) and arrow_scale > 0 and vmax > 0
+
+    pv = import_pyvista()
+    pv.OFF_SCREEN = True
+    res_t, res_p = max(8, int(resolution)), max(6, int(round(2 * resolution / 3)))
+    try:
+        p = pv.Plotter(off_screen=True, window_size=(w, h))
+    except Exception as exc:  # VTK raises various types when no OpenGL context can be made
+        raise WallsdError(f"offscreen rendering is not available: {exc}") from None
+    try:
+        p.set_background(background)
+        box = _view_box(run, idx, arrow_scale if draw_arrows else 0.0)
+        zr = float(r.max())
+        H, L = run.height, run.period
+        clip = []
+        if H is not None:
+            from vtkmodules.vtkCommonDataModel import vtkPlane
+
+            t = 0.03 * max(L, H)
+            zw = zr + 0.5
+            for b in ((0.0, L, -t, 0.0, -zw, zw), (0.0, L, H, H + t, -zw, zw)):
+                p.add_mesh(pv.Box(bounds=b), color=WALL_COLOR, opacity=0.35, smooth_shading=False,
+                           show_edges=False)
+            # the periodic cell's ends, dashed, in front of the spheres
+            for xb in (0.0, L):
+                p.add_mesh(_dashes(xb, 0.0, H, zr + 0.2), color=CELL_EDGE_COLOR, line_width=1.5, lighting=False)
+            for origin, normal in (((0.0, 0.0, 0.0), (1.0, 0.0, 0.0)), ((L, 0.0, 0.0), (-1.0, 0.0, 0.0))):
+                plane = vtkPlane()
+                plane.SetOrigin(*origin)
+                plane.SetNormal(*normal)
+                clip.append(plane)
+
+        def spheres_for(t):
+            pos, src = periodic_images(run.positions[t], r, L)
+            data = {"speed": np.linalg.norm(run.velocities[t], axis=1)[src]}
+            if color_by == "cluster":
+                data["rgb"] = cluster_colors(labels(t))[src]
+            return sphere_glyphs(pos, r[src], point_data=data, theta_resolution=res_t, phi_resolution=res_p)
+
+        arrow_geom = pv.Arrow(tip_length=0.3, tip_radius=0.12, shaft_radius=0.05)
+
+        def arrows_for(t):
+            pts, src = periodic_images(run.positions[t], r, L)
+            pts[:, 2] += r[src] + 0.05  # in front of the sphere, towards the camera
+            cloud = pv.PolyData(pts)
+            cloud.point_data["velocity"] = run.velocities[t][src]
+            cloud.point_data["length"] = arrow_scale * np.linalg.norm(run.velocities[t][src], axis=1)
+            return cloud.glyph(orient="velocity", scale="length", factor=1.0, geom=arrow_geom)
+
+        # spheres (and arrows): one mesh each, replaced frame by frame
+        t0 = idx[0]
+        sph = spheres_for(t0)
+        kw = dict(smooth_shading=True, specular=0.3)
+        if color_by == "speed":
+            lut = pv.LookupTable(values=_viridis_values(), scalar_range=(0.0, max(vmax, 1e-12)))
+            actor = p.add_mesh(sph, scalars="speed", cmap=lut, clim=(0.0, max(vmax, 1e-12)),
+                               scalar_bar_args={"title": "speed", "color": "black", "vertical": True,
+                                                "position_x": 0.86, "position_y": 0.15, "height": 0.65,
+                                                "width": 0.05, "title_font_size": 14, "label_font_size": 12,
+                                                "fmt": "%.3g"},
+                               **kw)
+        elif color_by == "cluster":
+            actor = p.add_mesh(sph, scalars="rgb", rgb=True, **kw)
+        else:
+            actor = p.add_mesh(sph, color=SPHERE_COLOR, **kw)
+        actors = [actor]
+        arrow_mesh = None
+        if draw_arrows:
+            arrow_mesh = arrows_for(t0)
+            actors.append(p.add_mesh(arrow_mesh, color=ARROW_COLOR, lighting=False))
+        for a in actors:
+            for plane in clip:
+                a.mapper.AddClippingPlane(plane)
+        # camera: along -z, x right, y up, parallel projection fitting the box
+        cx, cy, scale = _camera(box, w, h, colorbar=color_by == "speed", label=show_time)
+        dist = 10.0 * max(box[1] - box[0], box[3] - box[2])
+        p.camera_position = [(cx, cy, dist), (cx, cy, 0.0), (0.0, 1.0, 0.0)]
+        p.enable_parallel_projection()
+        p.camera.parallel_scale = scale
+        p.camera.clipping_range = (dist - 4 * zr - 10, dist + 4 * zr + 10)
+        text = None
+        if show_time:
+            # top left, inside the picture: the text's top-left corner `margin` pixels from the corner
+            font, margin = _label_layout(h)
+            text = pv.Text(text="t", position=(margin, h - margin))
+            text.prop.font_size = font
+            text.prop.color = "black"
+            text.prop.justification_horizontal = "left"
+            text.prop.justification_vertical = "top"
+            p.add_actor(text, reset_camera=False, name="time", pickable=False)
+        for k, t in enumerate(idx):
+            if k:
+                sph.copy_from(spheres_for(t))
+                if arrow_mesh is not None:
+                    arrow_mesh.copy_from(arrows_for(t))
+            if text is not None:
+                text.input = f"t = {run.time[t]:.4g}"
+            p.render()
+            yield t, p
+    finally:
+        p.close()
+
+
 def render_frames(run_path, out_dir, *, frames=None, every: int = 1, size=(800, 600), color_by: str = "speed",
                   arrows: bool = True, clusters=None, arrow_scale: float | None = None, background="white",
                   name: str | None = None, show_time: bool = True, resolution: int = 24) -> list[Path]:
@@ -160,13 +382,17 @@ def render_frames(run_path, out_dir, *, frames=None, every: int = 1, size=(800, 
     The spheres are true spheres of their radius, the walls translucent slabs just outside
     y = 0 and y = H spanning the cell width 0 <= x <= L, velocity arrows start in front of each
     sphere's centre; the camera looks along -z at the monolayer (parallel projection, x to the
-    right, y up).
+    right, y up). Between walls the picture shows the periodic cell: the spheres crossing x = 0
+    or x = L are drawn with their periodic images (`periodic_images`), everything is clipped to
+    0 <= x <= L, and the cell's ends are dashed lines.
 
     Parameters
     ----------
     run_path : HDF5 run file written by ``wallsd run``
     out_dir : folder for the images (created if missing)
-    frames : None (all), an int or a list of frame indices (negative from the end)
+    frames : None (default): a few frames, `default_frames` (the first, the last and 3 evenly
+        spaced between: at most 5), or all frames when ``every`` > 1; "all"; an int or a list of
+        frame indices (negative from the end)
     every : int, keep every ``every``-th of those frames
     size : (width, height) [pixels]
     color_by : "speed" (|U|, viridis, one colour scale for all frames drawn), "cluster"
@@ -184,107 +410,84 @@ def render_frames(run_path, out_dir, *, frames=None, every: int = 1, size=(800, 
     Returns the PNG paths in frame order. Raises SceneError for bad arguments and WallsdError
     when offscreen rendering fails.
     """
-    w, h = _check_size(size)
-    if color_by not in COLOR_BY:
-        raise SceneError(f"color_by: expected one of {', '.join(map(repr, COLOR_BY))}, got {color_by!r}")
-    if color_by == "cluster" and clusters is None:
-        raise SceneError("color_by='cluster' needs clusters= (integer labels per sphere)")
+    w, h = _check_render_args(size, color_by, clusters)
+    frames = _selected_frames(_n_frames(run_path), frames, every, movie=False)
     run, idx, labels, out, stem = frames_to_write(run_path, out_dir, every, frames, clusters, name)
-    r = run.radii
-    speeds = np.linalg.norm(run.velocities[idx], axis=-1)
-    vmax = float(speeds.max()) if speeds.size else 0.0
-    if arrow_scale is None:
-        arrow_scale = 2.0 * float(r.mean()) / vmax if vmax > 0 else 0.0
-    elif not (np.isfinite(arrow_scale) and arrow_scale >= 0):
-        raise SceneError(f"arrow_scale: expected a number >= 0, got {arrow_scale!r}")
-    draw_arrows = bool(arrows) and arrow_scale > 0 and vmax > 0
-
-    pv = import_pyvista()
-    pv.OFF_SCREEN = True
-    res_t, res_p = max(8, int(resolution)), max(6, int(round(2 * resolution / 3)))
-    try:
-        p = pv.Plotter(off_screen=True, window_size=(w, h))
-    except Exception as exc:  # VTK raises various types when no OpenGL context can be made
-        raise WallsdError(f"offscreen rendering is not available: {exc}") from None
     paths = []
-    try:
-        p.set_background(background)
-        x0, x1, y0, y1 = _view_box(run, idx, arrow_scale if draw_arrows else 0.0)
-        zr = float(r.max())
-        H, L = run.height, run.period
-        if H is not None:
-            t = 0.03 * max(L, H)
-            zw = zr + 0.5
-            for b in ((0.0, L, -t, 0.0, -zw, zw), (0.0, L, H, H + t, -zw, zw)):
-                p.add_mesh(pv.Box(bounds=b), color=WALL_COLOR, opacity=0.35, smooth_shading=False,
-                           show_edges=False)
-        # spheres: one surface mesh, updated in place frame by frame
-        t0 = idx[0]
-        data = {"speed": np.linalg.norm(run.velocities[t0], axis=1)}
-        if color_by == "cluster":
-            data["rgb"] = cluster_colors(labels(t0))
-        sph = sphere_glyphs(run.positions[t0], r, point_data=data, theta_resolution=res_t, phi_resolution=res_p)
-        nv = sph.n_points // run.n_spheres
-        base = np.asarray(sph.points) - np.repeat(run.positions[t0], nv, axis=0)
-        kw = dict(smooth_shading=True, specular=0.3)
-        if color_by == "speed":
-            lut = pv.LookupTable(values=_viridis_values(), scalar_range=(0.0, max(vmax, 1e-12)))
-            p.add_mesh(sph, scalars="speed", cmap=lut, clim=(0.0, max(vmax, 1e-12)),
-                       scalar_bar_args={"title": "speed", "color": "black", "vertical": True,
-                                        "position_x": 0.86, "position_y": 0.15, "height": 0.65, "width": 0.05,
-                                        "title_font_size": 14, "label_font_size": 12, "fmt": "%.3g"},
-                       **kw)
-        elif color_by == "cluster":
-            p.add_mesh(sph, scalars="rgb", rgb=True, **kw)
-        else:
-            p.add_mesh(sph, color=SPHERE_COLOR, **kw)
-        arrow_mesh = None
-        arrow_geom = pv.Arrow(tip_length=0.3, tip_radius=0.12, shaft_radius=0.05)
-
-        def arrows_for(t):
-            pts = run.positions[t].copy()
-            pts[:, 2] += r + 0.05  # in front of the sphere, towards the camera
-            cloud = pv.PolyData(pts)
-            cloud.point_data["velocity"] = run.velocities[t]
-            cloud.point_data["length"] = arrow_scale * np.linalg.norm(run.velocities[t], axis=1)
-            return cloud.glyph(orient="velocity", scale="length", factor=1.0, geom=arrow_geom)
-
-        if draw_arrows:
-            arrow_mesh = arrows_for(t0)
-            p.add_mesh(arrow_mesh, color=ARROW_COLOR, lighting=False)
-        # camera: along -z, x right, y up, parallel projection fitting the box
-        # (with a colour bar the box fills the left `frac` of the image)
-        frac = 0.84 if color_by == "speed" else 1.0
-        scale = 0.5 * max(y1 - y0, (x1 - x0) / frac * h / w)
-        cx = 0.5 * (x0 + x1) + (2.0 * scale * w / h) * 0.5 * (1.0 - frac)
-        cy = 0.5 * (y0 + y1)
-        dist = 10.0 * max(x1 - x0, y1 - y0)
-        p.camera_position = [(cx, cy, dist), (cx, cy, 0.0), (0.0, 1.0, 0.0)]
-        p.enable_parallel_projection()
-        p.camera.parallel_scale = scale
-        p.camera.clipping_range = (dist - 4 * zr - 10, dist + 4 * zr + 10)
-        text = None
-        for k, t in enumerate(idx):
-            if k:
-                sph.points = base + np.repeat(run.positions[t], nv, axis=0)
-                sph.point_data["speed"] = np.repeat(np.linalg.norm(run.velocities[t], axis=1), nv)
-                if color_by == "cluster":
-                    sph.point_data["rgb"] = np.repeat(cluster_colors(labels(t)), nv, axis=0)
-                if arrow_mesh is not None:
-                    arrow_mesh.copy_from(arrows_for(t))
-            if show_time:
-                label = f"t = {run.time[t]:.4g}"
-                if text is None:
-                    text = p.add_text(label, position="upper_left", font_size=12, color="black", name="time")
-                else:
-                    text.set_text("upper_left", label)
-            path = out / f"{stem}_{t:05d}.png"
-            p.render()
-            p.screenshot(str(path))
-            paths.append(path)
-    finally:
-        p.close()
+    for t, p in _drawn_frames(run, idx, labels, size=(w, h), color_by=color_by, arrows=arrows,
+                              arrow_scale=arrow_scale, background=background, show_time=show_time,
+                              resolution=resolution):
+        path = out / f"{stem}_{t:05d}.png"
+        p.screenshot(str(path))
+        paths.append(path)
     return paths
+
+
+def _movie_writer(path: Path, fps: float, size):
+    """A function opening an imageio writer of ``path`` (format from the suffix); checks first:
+    SceneError for a bad name, size or fps, WallsdError when imageio (or imageio-ffmpeg, for
+    video) is missing."""
+    suffix = path.suffix.lower()
+    if suffix not in MOVIE_SUFFIXES:
+        raise SceneError(f"movie: expected a file name ending in {', '.join(MOVIE_SUFFIXES)}, got {str(path)!r}")
+    if not (isinstance(fps, (int, float, np.integer, np.floating)) and np.isfinite(fps) and fps > 0):
+        raise SceneError(f"fps: expected a positive number of frames per second, got {fps!r}")
+    w, h = size
+    if suffix != ".gif" and (w % 2 or h % 2):
+        raise SceneError(f"size: a {suffix} movie (H.264) needs an even width and height, got {w}x{h}; "
+                         f"try {w + w % 2}x{h + h % 2}")
+    try:
+        import imageio.v2 as iio
+        if suffix != ".gif":
+            import imageio_ffmpeg  # noqa: F401  (the ffmpeg plugin's binary)
+    except ImportError:
+        raise WallsdError(f"writing a movie needs imageio and imageio-ffmpeg, which are not installed: {_MOVIE_HINT}") from None
+    if suffix == ".gif":
+        return lambda: iio.get_writer(path, mode="I", duration=1000.0 / float(fps), loop=0)
+    # macro_block_size=1: keep the size (imageio-ffmpeg would resize to multiples of 16)
+    return lambda: iio.get_writer(path, format="FFMPEG", mode="I", fps=float(fps), codec="libx264", quality=8,
+                                  pixelformat="yuv420p", macro_block_size=1)
+
+
+def render_movie(run_path, movie_path, *, frames=None, every: int = 1, fps: float = 20.0, size=(800, 600),
+                 color_by: str = "speed", arrows: bool = True, clusters=None, arrow_scale: float | None = None,
+                 background="white", show_time: bool = True, resolution: int = 24) -> Path:
+    """Draw frames of a run file offscreen into a movie: MP4 (H.264; also .mov, .mkv) or an
+    animated GIF, chosen by the suffix of ``movie_path``. The frames are the pictures of
+    `render_frames` (same arguments), rendered in memory and appended to the movie one by one.
+
+    Needs imageio and imageio-ffmpeg: ``pip install 'wallsd[movie]'``.
+
+    Parameters
+    ----------
+    movie_path : the movie file (its folder is created if missing; an existing file is replaced)
+    frames : None or "all" (default): every frame; an int or a list of frame indices
+    every : int, keep every ``every``-th of those frames
+    fps : frames per second of the movie
+    size : (width, height) [pixels], both even for video
+
+    Returns the movie's path. Raises SceneError for bad arguments and WallsdError when imageio
+    is missing or offscreen rendering fails.
+    """
+    w, h = _check_render_args(size, color_by, clusters)
+    path = Path(movie_path)
+    open_writer = _movie_writer(path, fps, (w, h))
+    frames = _selected_frames(_n_frames(run_path), frames, every, movie=True)
+    run, idx, labels, _, _ = frames_to_write(run_path, path.parent, every, frames, clusters, None)
+    writer = open_writer()
+    ok = False
+    try:
+        for _, p in _drawn_frames(run, idx, labels, size=(w, h), color_by=color_by, arrows=arrows,
+                                  arrow_scale=arrow_scale, background=background, show_time=show_time,
+                                  resolution=resolution):
+            img = np.asarray(p.screenshot(return_img=True))[..., :3]
+            writer.append_data(np.ascontiguousarray(img))
+        ok = True
+    finally:
+        writer.close()
+        if not ok:
+            path.unlink(missing_ok=True)
+    return path
 
 
 # --------------------------------------------------------------------------------------
@@ -392,10 +595,12 @@ def plot_profile(y, values, path, *, height: float | None = None, labels=None, x
 # command line (wired into `wallsd` by cli.py)
 # --------------------------------------------------------------------------------------
 def parse_frames(text: str | None):
-    """``None``/"" -> all; "5" -> [5]; "0,4,-1" -> [0, 4, -1]; "0:20:2" -> range (as a slice
-    spec resolved later by `frame_list`)."""
+    """``None``/"" -> None (the command's default); "all" -> every frame; "5" -> [5];
+    "0,4,-1" -> [0, 4, -1]; "0:20:2" -> range (as a slice spec resolved later by `frame_list`)."""
     if text is None or str(text).strip() == "":
         return None
+    if str(text).strip().lower() == "all":
+        return [slice(None)]
     items = []
     for part in str(text).split(","):
         part = part.strip()
@@ -431,6 +636,17 @@ def _parse_size(text: str) -> tuple[int, int]:
 
 
 def _n_frames(run_path) -> int:
+    """Number of frames of a run file (read from the time axis alone; a file that is not a
+    readable run file gets `read_run`'s error)."""
+    try:
+        import h5py
+
+        with h5py.File(run_path, "r", locking=False) as f:
+            n = int(f["frames/time"].shape[0])
+        if n > 0:
+            return n
+    except Exception:
+        pass
     return read_run(run_path).n_frames
 
 
@@ -438,9 +654,16 @@ def add_render_arguments(parser: argparse.ArgumentParser) -> argparse.ArgumentPa
     """Arguments of ``wallsd render``."""
     parser.add_argument("run", help="HDF5 run file written by `wallsd run`")
     parser.add_argument("--out", "-o", default=None, help="folder for the PNG files (default: RUN_frames next to the run file)")
-    parser.add_argument("--frames", default=None, help="frame indices: 5 | 0,4,-1 | 0:20:2 (default: all)")
-    parser.add_argument("--every", type=int, default=1, help="keep every n-th frame (default 1)")
-    parser.add_argument("--size", default="800x600", help="image size WIDTHxHEIGHT in pixels (default 800x600)")
+    parser.add_argument("--frames", default=None,
+                        help=f"frame indices: all | 5 | 0,4,-1 | 0:20:2 (default: {DEFAULT_FRAME_COUNT} frames, the "
+                             "first, the last and 3 evenly spaced between; all frames with --every or --movie)")
+    parser.add_argument("--every", type=int, default=1, help="keep every n-th of the chosen frames (default 1)")
+    parser.add_argument("--movie", default=None, metavar="FILE",
+                        help="write the frames into one movie FILE instead of PNG files: .mp4 (H.264; also .mov, "
+                             ".mkv) or .gif; needs pip install 'wallsd[movie]'")
+    parser.add_argument("--fps", type=float, default=20.0, help="movie frames per second (default 20)")
+    parser.add_argument("--size", default="800x600",
+                        help="image size WIDTHxHEIGHT in pixels (default 800x600; even numbers for video)")
     parser.add_argument("--color-by", default="speed", choices=["speed", "none"],
                         help="sphere colours: speed (default) or none; cluster colouring needs labels (Python API)")
     parser.add_argument("--no-arrows", action="store_true", help="do not draw velocity arrows")
@@ -454,13 +677,27 @@ def cli_render(args) -> int:
     import time
 
     spec = parse_frames(args.frames)
-    frames = frame_list(spec, _n_frames(args.run)) if spec is not None else None
-    out = args.out or str(Path(args.run).with_suffix("")) + "_frames"
+    n = _n_frames(args.run)
+    frames = frame_list(spec, n) if spec is not None else None
+    size = _parse_size(args.size)
     t0 = time.perf_counter()
-    paths = render_frames(args.run, out, frames=frames, every=args.every, size=_parse_size(args.size),
+    if args.movie:
+        if args.out:
+            raise SceneError("--out is the folder for PNG files; with --movie give the movie's path to --movie")
+        movie = render_movie(args.run, args.movie, frames=frames, every=args.every, fps=args.fps, size=size,
+                             color_by=args.color_by, arrows=not args.no_arrows)
+        if not args.quiet:
+            k = len(_frame_indices(n, args.every, _selected_frames(n, frames, args.every, movie=True)))
+            print(f"wallsd: {k} frame(s) rendered into {movie} in {time.perf_counter() - t0:.3g} s", file=sys.stderr)
+        return 0
+    out = args.out or str(Path(args.run).with_suffix("")) + "_frames"
+    paths = render_frames(args.run, out, frames=frames, every=args.every, size=size,
                           color_by=args.color_by, arrows=not args.no_arrows)
     if not args.quiet:
-        print(f"wallsd: {len(paths)} frame(s) rendered to {out} in {time.perf_counter() - t0:.3g} s", file=sys.stderr)
+        more = (f" ({len(paths)} of {n}: --frames all for every frame, --movie FILE.mp4 for a movie)"
+                if frames is None and len(paths) < n and args.every == 1 else "")
+        print(f"wallsd: {len(paths)} frame(s) rendered to {out} in {time.perf_counter() - t0:.3g} s{more}",
+              file=sys.stderr)
     return 0
 
 

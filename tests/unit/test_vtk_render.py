@@ -301,6 +301,153 @@ def test_cli_functions(runs, tmp_path, offscreen):
     assert main_render([str(runs["free"]), "-o", str(tmp_path / "r"), "--size", "12x", "-q"]) == 2
 
 
+def _long_run(src, dst, T):
+    """A copy of run file ``src`` stretched to ``T`` frames (frame k: the last frame of ``src``
+    moved by 0.01 k along x, time 0.1 k)."""
+    shutil.copy(src, dst)
+    with h5py.File(dst, "a") as f:
+        g = f["frames"]
+        for k in list(g):
+            d = g[k]
+            last = np.array(d[-1])
+            d.resize(T, axis=0)
+            d[...] = np.broadcast_to(last, d.shape)
+        g["time"][...] = 0.1 * np.arange(T)
+        g["step"][...] = np.arange(T)
+        pos = np.array(g["positions"])
+        pos[..., 0] += 0.01 * np.arange(T)[:, None]
+        g["positions"][...] = pos
+    return dst
+
+
+def test_default_frames_few(runs, tmp_path, offscreen):
+    from wallsd.render import _selected_frames, default_frames, frame_list, main_render, parse_frames
+
+    assert default_frames(100) == [0, 25, 50, 74, 99]
+    assert default_frames(2519) == [0, 630, 1259, 1889, 2518]
+    assert default_frames(12) == [0, 3, 6, 8, 11]
+    assert default_frames(5) == [0, 1, 2, 3, 4] and default_frames(1) == [0]
+    assert _selected_frames(100, None, 1, movie=False) == [0, 25, 50, 74, 99]
+    assert _selected_frames(100, None, 1, movie=True) is None  # a movie: all frames
+    assert _selected_frames(100, None, 10, movie=False) is None  # a stride: through all frames
+    assert _selected_frames(100, "all", 1, movie=False) is None
+    assert frame_list(parse_frames("all"), 7) == list(range(7))
+    long = _long_run(runs["free"], tmp_path / "long.h5", 12)
+    args = ["--size", "64x48", "--color-by", "none", "--no-arrows", "-q"]
+    assert main_render([str(long), "-o", str(tmp_path / "d"), *args]) == 0
+    assert sorted(p.name for p in (tmp_path / "d").iterdir()) == [f"long_{t:05d}.png" for t in (0, 3, 6, 8, 11)]
+    assert main_render([str(long), "-o", str(tmp_path / "a"), "--frames", "all", *args]) == 0
+    assert len(list((tmp_path / "a").iterdir())) == 12
+    assert main_render([str(long), "-o", str(tmp_path / "e"), "--every", "4", *args]) == 0
+    assert sorted(p.name for p in (tmp_path / "e").iterdir()) == [f"long_{t:05d}.png" for t in (0, 4, 8)]
+
+
+def test_movie(runs, tmp_path, offscreen, monkeypatch):
+    iio = pytest.importorskip("imageio.v3")
+    pytest.importorskip("imageio_ffmpeg")
+    from wallsd.render import main_render, render_frames, render_movie
+
+    mp4 = render_movie(runs["free"], tmp_path / "m" / "free.mp4", size=(160, 120), fps=5)
+    assert mp4 == tmp_path / "m" / "free.mp4" and mp4.is_file()
+    frames = iio.imread(mp4)
+    assert frames.shape == (3, 120, 160, 3)  # every frame by default
+    assert iio.immeta(mp4)["fps"] == 5
+    (png,) = render_frames(runs["free"], tmp_path / "p", frames=[0], size=(160, 120))
+    assert np.abs(frames[0].astype(float) - _png(png)).mean() < 8  # the same picture, up to compression
+    gif = render_movie(runs["free"], tmp_path / "free.gif", frames=[0, -1], size=(81, 61), color_by="none")
+    assert iio.imread(gif).shape[:3] == (2, 61, 81)
+    assert main_render([str(runs["free"]), "--movie", str(tmp_path / "c.mp4"), "--every", "2", "--fps", "4",
+                        "--size", "96x64", "-q"]) == 0
+    assert iio.imread(tmp_path / "c.mp4").shape == (2, 64, 96, 3)
+    with pytest.raises(SceneError, match="even width and height"):
+        render_movie(runs["free"], tmp_path / "odd.mp4", size=(161, 120))
+    with pytest.raises(SceneError, match="file name ending in"):
+        render_movie(runs["free"], tmp_path / "x.avi", size=(160, 120))
+    assert not (tmp_path / "odd.mp4").exists() and not (tmp_path / "x.avi").exists()
+    monkeypatch.setitem(sys.modules, "imageio", None)
+    monkeypatch.setitem(sys.modules, "imageio.v2", None)
+    with pytest.raises(WallsdError, match=r"pip install 'wallsd\[movie\]'"):
+        render_movie(runs["free"], tmp_path / "n.mp4", size=(160, 120))
+
+
+def test_periodic_images():
+    from wallsd.render import periodic_images
+
+    pos = np.array([[0.2, 3.0, 0.0], [4.0, 2.0, 0.0], [7.9, 1.0, 0.5], [-0.5, 5.0, 0.0]])
+    p, src = periodic_images(pos, [1.0, 1.0, 1.0, 0.4], 8.0)
+    np.testing.assert_array_equal(src, [0, 1, 2, 3, 2, 0])
+    np.testing.assert_allclose(p[:4, 0], [0.2, 4.0, 7.9, 7.5])  # wrapped into the cell
+    np.testing.assert_allclose(p[4], [7.9 - 8.0, 1.0, 0.5])  # the image of the sphere crossing x = L
+    np.testing.assert_allclose(p[5], [8.2, 3.0, 0.0])  # the image of the sphere at x = 0.2 (radius 1)
+    p, src = periodic_images(pos, 1.0, None)  # no periodic cell
+    np.testing.assert_array_equal(p, pos)
+    np.testing.assert_array_equal(src, np.arange(4))
+    p, src = periodic_images([[1.0, 0, 0]], 2.5, 2.0)  # wider than the cell: images on both sides
+    assert sorted(p[:, 0].tolist()) == [-1.0, 1.0, 3.0] and src.tolist() == [0, 0, 0]
+
+
+def _pixel_map(run_path, w, h, **kw):
+    from wallsd.render import _camera, _view_box, world_to_pixel
+
+    run = wvtk.read_run(run_path)
+    cam = _camera(_view_box(run, [0]), w, h, **kw)
+    return lambda x, y: world_to_pixel(cam, w, h, x, y)
+
+
+def test_render_periodic_cell(runs, tmp_path, offscreen):
+    """A sphere at x = 0.2 shows on both sides of the cell and nothing is drawn past its ends."""
+    from wallsd.render import SPHERE_COLOR, render_frames
+
+    p = tmp_path / "edge.h5"
+    shutil.copy(runs["slit"], p)
+    with h5py.File(p, "a") as f:
+        f["frames/positions"][:, 0, 0] = 0.2  # sphere 0 at (0.2, 2.2)
+    L = SLIT["walls"]["period"]
+    w, h = 240, 240
+    (png,) = render_frames(p, tmp_path, frames=[0], size=(w, h), color_by="none", arrows=False, show_time=False)
+    img = _png(png)
+    px = _pixel_map(p, w, h, colorbar=False, label=False)
+
+    def sphere_fraction(xa, xb, ya, yb):
+        (c0, c1), (r1, r0) = np.clip(px(np.array([xa, xb]), np.array([ya, yb])), 0, w).astype(int)
+        assert c1 - c0 >= 3 and r1 - r0 >= 3
+        return _fraction_of_colour(img[r0:r1, c0:c1], SPHERE_COLOR)
+
+    assert sphere_fraction(L - 0.7, L - 0.1, 1.9, 2.5) > 0.5  # the image at x = L + 0.2
+    assert sphere_fraction(0.1, 0.9, 1.9, 2.5) > 0.5  # the sphere itself
+    assert sphere_fraction(-0.9, -0.05, 1.4, 3.0) == 0.0  # clipped at x = 0
+    assert sphere_fraction(L + 0.05, L + 0.9, 1.4, 3.0) == 0.0  # clipped at x = L
+
+
+def test_time_label_inside(runs, tmp_path, offscreen):
+    from wallsd.render import render_frames
+
+    w, h = 320, 240
+
+    def dark(png, key, label):  # the black text (no arrows, no colour bar): pure grey pixels, darker than
+        img = _png(png)         # the walls, away from the cell's dashed ends (grey too)
+        out = (img.max(axis=-1) < 180) & (np.ptp(img, axis=-1) <= 3)
+        if key == "slit":
+            px = _pixel_map(runs["slit"], w, h, colorbar=False, label=label)
+            for x in (0.0, SLIT["walls"]["period"]):
+                c = int(round(float(px(x, 0.0)[0])))
+                out[:, c - 2:c + 3] = False
+        return out
+
+    for key in ("free", "slit"):
+        kw = dict(frames=[-1], size=(w, h), color_by="none", arrows=False)
+        (a,) = render_frames(runs[key], tmp_path / "a", **kw)
+        (b,) = render_frames(runs[key], tmp_path / "b", show_time=False, **kw)
+        assert not dark(b, key, False).any(), key
+        rows, cols = np.nonzero(dark(a, key, True))
+        assert len(rows) > 20, key  # the label was drawn
+        assert rows.min() >= 3 and cols.min() >= 3 and rows.max() < h // 4 and cols.max() < w // 2, key
+    # between walls: above the top wall
+    px = _pixel_map(runs["slit"], w, h, colorbar=False, label=True)
+    _, wall_top_row = px(0.0, SLIT["walls"]["height"] * 1.03)
+    assert rows.max() < wall_top_row
+
+
 # --------------------------------------------------------------------------------------
 # matplotlib helpers
 # --------------------------------------------------------------------------------------
