@@ -11,23 +11,8 @@ import h5py
 import numpy as np
 import pytest
 
+from tests.test_cli import SCENE  # the small three-sphere scene of the CLI tests
 from wallsd.cli import EXIT_CODES, main
-
-SCENE = """
-name = "pair"
-[spheres]
-positions = [[0.0, 0.0, 0.0], [2.5, 0.6, 0.0], [-3.0, -0.5, 0.0]]
-radius = 1.0
-[flow]
-shear_rate = 1.0
-[interparticle]
-F0 = 1.0
-tau = 50.0
-[run]
-dt = 0.05
-steps = 10
-output = "pair.h5"
-"""
 
 #: two spheres pushed into each other with no repulsion and no lubrication: the integrator can
 #: not avoid the contact, the run fails part way (after a few frames)

@@ -10,6 +10,10 @@ Euler method (`euler_step`), with one overlap policy. A step is *rejected* when,
 * the gap of a close pair shrank by more than the factor `MAX_SHRINK` in one step (the step is
   too long to resolve the approach);
 
+Fixed spheres (prescribed motion) take part like the others, with their prescribed velocities;
+but a step that carries one of them to a wall is not retried (no step length avoids it): it is
+an `OverlapError` at once, naming the sphere and the time it reaches the wall.
+
 Euler redoes a rejected step as 2, 4, ... sub-steps (velocities re-evaluated at each), up to
 `MAX_HALVINGS` halvings; Heun retries with a shorter step (and also rejects steps whose error
 estimate exceeds the tolerance). If nothing works, `OverlapError` says which spheres and what
@@ -102,8 +106,35 @@ def _step_problem(x_old: np.ndarray, x_new: np.ndarray, radii: np.ndarray, cell=
     return None
 
 
+def _prescribed_into_wall(x_old: np.ndarray, x_new: np.ndarray, radii: np.ndarray, cell, fixed, t0: float,
+                          h: float) -> None:
+    """Raise OverlapError if the prescribed motion of a fixed sphere carries it to a wall (scaled
+    gap <= `GAP_FLOOR`) within the step ``x_old -> x_new`` of length ``h``.
+
+    A shorter step cannot help (the motion is prescribed, not computed), so this is an error at
+    once, naming the sphere, its velocity and the time it reaches the wall."""
+    if cell is None or fixed is None or not np.any(fixed):
+        return
+    idx = np.nonzero(fixed)[0]
+    g = cell.wall_gaps(x_new[idx], radii[idx]) / radii[idx, None]
+    if not (g <= GAP_FLOOR).any():
+        return
+    k, w = np.unravel_index(np.argmin(g), g.shape)
+    i = int(idx[k])
+    u = (x_new[i] - x_old[i]) / h
+    g0 = float(cell.wall_gaps(x_old[i:i + 1], radii[i:i + 1])[0, w])
+    t_c = t0 + g0 / abs(u[1]) if u[1] != 0 else t0
+    which = "bottom (y = 0)" if w == 0 else f"top (y = {cell.height:g})"
+    raise OverlapError(
+        f"sphere {i} is fixed and its prescribed velocity {np.round(u, 12).tolist()} carries it into the "
+        f"{which} wall at t = {t_c:.6g} (wall gap {g0 / radii[i]:.3g} a at t = {t0:.6g}); prescribed motion "
+        "cannot be slowed down by the step control: give the sphere a velocity parallel to the walls "
+        "(y component 0) or end the run before then ([run] duration)"
+    )
+
+
 def euler_step(velocity_fn, state: State, radii: np.ndarray, dt: float, U0: np.ndarray | None = None,
-               *, advice: str = "reduce dt", cell=None):
+               *, advice: str = "reduce dt", cell=None, fixed: np.ndarray | None = None):
     """One forward-Euler step with the overlap policy of this module.
 
     Parameters
@@ -116,6 +147,9 @@ def euler_step(velocity_fn, state: State, radii: np.ndarray, dt: float, U0: np.n
     advice : str, what the error message suggests when the step cannot be made to work
     cell : SlitCell or None; between walls: minimum image in x, wall gaps checked, and the
         new positions wrapped into 0 <= x < L
+    fixed : (N,) bool or None, spheres whose motion is prescribed (their velocities in ``U0`` and
+        ``velocity_fn`` are the prescribed ones): between walls, a step that carries one of them to
+        a wall is an immediate OverlapError (a shorter step cannot avoid it)
 
     Returns
     -------
@@ -132,12 +166,14 @@ def euler_step(velocity_fn, state: State, radii: np.ndarray, dt: float, U0: np.n
         h = dt / sub
         prev = x
         trial = x + h * U0
+        _prescribed_into_wall(prev, trial, radii, cell, fixed, state.time, h)
         problem = _step_problem(prev, trial, radii, cell)
         for _k in range(sub - 1):
             if problem is not None:
                 break
             prev = trial
             trial = trial + h * velocity_fn(cell.wrap(trial) if cell is not None else trial)
+            _prescribed_into_wall(prev, trial, radii, cell, fixed, state.time + (_k + 1) * h, h)
             problem = _step_problem(prev, trial, radii, cell)
         if problem is None:
             if cell is not None:
@@ -154,7 +190,7 @@ def euler_step(velocity_fn, state: State, radii: np.ndarray, dt: float, U0: np.n
 
 def heun_step(velocity_fn, state: State, radii: np.ndarray, dt: float, tol: float,
               U0: np.ndarray | None = None, *, dt_max: float | None = None, advice: str = "reduce dt",
-              cell=None, stats: dict | None = None):
+              cell=None, stats: dict | None = None, fixed: np.ndarray | None = None):
     """One accepted step of Heun's method (explicit trapezoid, second order) with the embedded
     forward-Euler error estimate and the overlap policy of this module.
 
@@ -178,6 +214,8 @@ def heun_step(velocity_fn, state: State, radii: np.ndarray, dt: float, tol: floa
     cell : SlitCell or None (walls: minimum image, wall gaps, wrap into 0 <= x < L)
     stats : dict or None, counters ``rejected_error``, ``rejected_overlap``, ``solves`` are
         incremented in it
+    fixed : (N,) bool or None, spheres with prescribed motion (as in `euler_step`): a trial step
+        that carries one of them to a wall is an immediate OverlapError
 
     Returns
     -------
@@ -200,6 +238,7 @@ def heun_step(velocity_fn, state: State, radii: np.ndarray, dt: float, tol: floa
     last = None
     while h >= h_min:
         xe = x0 + h * U0
+        _prescribed_into_wall(x0, xe, radii, cell, fixed, state.time, h)
         problem = _step_problem(x0, xe, radii, cell)
         if problem is None:
             U1 = velocity_fn(cell.wrap(xe) if cell is not None else xe)

@@ -13,7 +13,12 @@ Public sign conventions (see ARCHITECTURE.md):
 
 * ``forces``, ``torques``: the force and torque exerted by each sphere on the fluid. For a free
   sphere this is its external (applied + interparticle) force; for a fixed sphere it is the
-  external force needed to impose its motion (= minus the hydrodynamic drag).
+  total non-hydrodynamic force that imposes its motion (= minus the hydrodynamic drag; the
+  holder's part is this less the interparticle and wall repulsion on the sphere).
+
+Between walls the ambient flow is the Couette flow of the walls, so a fixed sphere's known V is
+``(U - u_c(x_c), Omega - Omega_c, -E_c)``: a sphere held at rest next to the bottom wall in shear
+has ``V_U = -gamma y_c e_x``, one moving with the top wall ``V_U = (U_top - u_c(y_c))``.
 * ``stresslets``: the particle stresslet in Batchelor's (1970) sense, whose sum over spheres
   per volume is the particle contribution to the bulk stress; a sphere in pure strain E has
   ``S = (20/3) pi mu a^3 E``. It equals minus the stresslet the sphere exerts on the fluid.
@@ -347,7 +352,11 @@ def wall_forces_reciprocal(scene: Scene, F, L, S) -> np.ndarray:
         bottom: sum_a [ -(1 - y_a/H) F_a,c + L_a . (e_y x e_c)/(2H) - S_a[c, y]/H ]
 
     for c = x, z (F, L exerted on the fluid, S Batchelor's stresslet; the force is the one each
-    wall exerts on the fluid, i.e. the force needed to move it). For force- and torque-free
+    wall exerts on the fluid, i.e. the force needed to move it). The auxiliary field is linear,
+    so only F, L and S of each sphere enter, whatever the sphere's motion: the formula holds
+    for free, forced and fixed spheres alike (a held sphere's force reaches the walls by the
+    lever rule y/H, 1 - y/H, exactly the split of the x-averaged flow of a periodic row of
+    forces in the slit); top + bottom = -sum F (momentum balance). For force- and torque-free
     spheres the top force is sum S_xy / H. The wall-normal component is not defined this way
     (the walls do not move normally) and is NaN.
     """
@@ -377,7 +386,9 @@ def solve(scene: Scene, *, route: str | None = None, far: FarFieldCache | None =
 
     Between walls (``[walls]``), set velocity: the wall velocities are given; set force: the top
     wall's x-velocity U solves ``sigma L W = mu (U - U_b)/H L W + dF_top,x(U)`` (exactly, by
-    linearity: two solves combined). ``Solution.wall_forces`` holds the excess force per period
+    linearity: two solves combined; the known V of fixed spheres, U - u_c(x_c; U_top), is affine
+    in U_top too, so this stays exact with prescribed motion, whose velocities are absolute and
+    do not follow the solved wall speed). ``Solution.wall_forces`` holds the excess force per period
     that the spheres add to each wall (reciprocal theorem, `wall_forces_reciprocal`).
 
     Parameters

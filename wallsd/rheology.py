@@ -28,6 +28,15 @@ The two shear routes are the same identity of a Stokes flow (the reciprocal theo
 Couette flow as the auxiliary field), evaluated by two independent codes; they agree to round-off
 (tests/physics/test_rheology.py, 1e-12). The wall route is what a rheometer measures; the
 stresslet route gives the full tensor.
+
+**Fixed spheres** (prescribed motion, e.g. a rough wall of spheres or a dragged probe) are part
+of the cell: both routes include the force that holds or drives them (its shear component reaches
+the top wall by the lever rule ``y/H``: ``-F_x y/H`` in the wall force, the dipole ``F_x y`` about
+the bottom wall in Pi), and they agree to round-off with fixed spheres too
+(tests/physics/test_prescribed_motion_walls.py). ``eta_r`` is then the apparent viscosity of
+the cell, ``sigma_xy / gamma`` with ``gamma`` from the wall velocities: it is not the viscosity of
+a suspension of force-free spheres (a row of spheres held at rest next to a wall, for instance,
+shrinks the effective gap; a probe dragged along x adds its drag).
 """
 
 from __future__ import annotations
@@ -79,8 +88,12 @@ def particle_stress(scene, solution) -> np.ndarray:
         if ip.walls:  # wall-sphere repulsion: a normal force dipole about the wall that exerts it
             _, fb, ft = wall_repulsion_forces(x, scene.spheres.radii, float(scene.walls.height), ip.F0, ip.tau)
             dip[1, 1] += float(np.sum(fb * x[:, 1]) + np.sum(ft * (x[:, 1] - float(scene.walls.height))))
-    # fixed spheres: their forces on the fluid are outputs; their dipole about the bottom wall
-    Ff = np.where(free[:, None], 0.0, solution.forces)
+    # fixed spheres: their forces on the fluid are outputs. The part the holder exerts (the force
+    # on the fluid less the interparticle and wall repulsion on the sphere, whose dipoles are
+    # already counted above) is a dipole about the bottom wall, like an applied force
+    from .resistance import external_forces
+
+    Ff = np.where(free[:, None], 0.0, solution.forces - external_forces(scene))
     dip[:, 1] += (Ff * x[:, 1:2]).sum(axis=0)
     return (Pi - dip) / V
 

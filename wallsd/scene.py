@@ -180,6 +180,11 @@ class Spheres:
         and torque are outputs)
     velocities : (N, 3) float [velocity], prescribed velocity of fixed spheres (0 elsewhere)
     angular_velocities : (N, 3) float [1/time], prescribed rotation of fixed spheres
+
+    Prescribed motion is absolute (lab frame), also between walls: a sphere held at rest has
+    velocity 0 whatever the walls do; one riding on the top wall has ``top_velocity``. It is kept
+    for the whole run (a y component eventually carries the sphere into a wall: the run stops
+    there with an OverlapError naming it).
     """
 
     positions: np.ndarray

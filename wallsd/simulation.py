@@ -47,6 +47,13 @@ def preflight(scene: Scene):
 class Simulation:
     """Integrate a scene in time.
 
+    Free spheres move with the solved velocities; fixed spheres (``[spheres] fixed``) with their
+    prescribed ones (the solve returns those for them), so they advance by exactly ``U t``;
+    between walls every sphere is wrapped into 0 <= x < L after each step. A prescribed velocity
+    that carries a fixed sphere into a wall stops the run with an OverlapError naming the sphere
+    (`wallsd.integrate`); one that carries it out of the wall near region in z is the scene's
+    SceneError at the first configuration beyond it.
+
     Parameters
     ----------
     scene : Scene
@@ -118,14 +125,14 @@ class Simulation:
                     if run.duration is not None:
                         h = min(h, run.duration - self.state.time)
                     new, _ = euler_step(velocity, self.state, radii, h, U0=sol.velocities,
-                                        advice=self._advice, cell=self._cell)
+                                        advice=self._advice, cell=self._cell, fixed=sc.spheres.fixed)
                 else:
                     h = self.state.dt or run.dt
                     if run.duration is not None:
                         h = min(h, run.duration - self.state.time)
                     new, _, h_done, nxt = heun_step(velocity, self.state, radii, h, run.tolerance, U0=sol.velocities,
                                                     dt_max=run.dt, advice=self._advice, cell=self._cell,
-                                                    stats=self.stats)
+                                                    stats=self.stats, fixed=sc.spheres.fixed)
                     new = replace(new, dt=nxt)
                     short = short + 1 if h_done < run.dt * STALL_FRACTION else 0
                     if short >= STALL_STEPS:
