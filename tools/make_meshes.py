@@ -17,7 +17,7 @@ OUT = Path(__file__).resolve().parents[1] / "meshes"
 
 # name: (H, L, Zc, h_min, growth)
 MESHES = {
-    "couette_H14_L14": (14.0, 14.0, 28.0, 1.0, 1.4),      # the default scene's cell (phi_A = 0.4, N = 25)
+    "couette_H14_L14": (14.0, 14.0, 28.0, 1.0, 1.4),      # a 25-sphere cell at phi_A = 0.4 (the default scene, 49 spheres at H = L = 19.6, meshes its walls itself)
     "couette_H19.6_L19.6": (19.6, 19.6, 39.2, 0.5, 1.3),  # Durlofsky & Brady 1989 cell (N = 49, phi_A = 0.4)
 }
 
