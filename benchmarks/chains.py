@@ -14,7 +14,7 @@ import time
 
 
 import wallsd
-from wallsd.chains import (chain_axial_scene, chain_strain_scene, sbt_axial_velocity,
+from wallsd.experiments.chains import (chain_axial_scene, chain_strain_scene, sbt_axial_velocity,
                            sbt_stresslet_xy)
 
 GAP = 1e-5

@@ -15,7 +15,7 @@ import time
 import wallsd  # noqa: F401  (first, before numpy: it sets OpenBLAS's spin time, see wallsd/__init__.py)
 import numpy as np
 
-from wallsd.experiments import couette_cell, shear
+from wallsd.experiments.couette import couette_cell, shear
 
 
 def run(T, refresh):

@@ -25,7 +25,7 @@ import numpy as np
 import scipy.linalg as sla
 
 from wallsd.dofs import DofMap
-from wallsd.mobility import mobility_matrix
+from wallsd.hydro.mobility import mobility_matrix
 
 
 def spheres(n, rng, monolayer):

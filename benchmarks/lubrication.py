@@ -24,9 +24,9 @@ import scipy.linalg as sla
 
 from wallsd.dofs import DofMap
 from wallsd.forces import near_pairs
-from wallsd.lubrication import lubrication_correction, pair_corrections
-from wallsd.mobility import mobility_matrix
-from wallsd.resistance import spd_inverse
+from wallsd.hydro.lubrication import lubrication_correction, pair_corrections
+from wallsd.hydro.mobility import mobility_matrix
+from wallsd.model.solve import spd_inverse
 
 
 def monolayer(n, phi, rng):
@@ -75,13 +75,13 @@ def main(quick=False):
     print()
     print("# relative size of R2B - R2B_inf for an equal pair (the jump a cutoff at that gap leaves)")
     print(f"{'gap/a':>7} {'max|D|/max|R2B|':>16}")
-    from wallsd.twosphere import resistance_scalars  # noqa: F401  (table loaded above)
+    from wallsd.hydro.twosphere import resistance_scalars  # noqa: F401  (table loaded above)
     for xi in (0.1, 0.25, 0.5, 1.0, 2.0, 3.0, 4.0):
         x1 = np.zeros((1, 3))
         x2 = np.array([[2 + xi, 0.3, 0.0]]) / np.linalg.norm([2 + xi, 0.3, 0]) * (2 + xi)
         D = pair_corrections(x1, np.ones(1), x2, np.ones(1), np.arange(11), "FTS")[0]
         from wallsd._kernels.lubrication import batched_pairs
-        from wallsd.twosphere import resistance_scalars as rs
+        from wallsd.hydro.twosphere import resistance_scalars as rs
         f = rs(np.array([2 + xi]), np.array([1.0]))
         R2B = np.empty((1, 22, 22))
         M2 = np.empty((1, 22, 22))

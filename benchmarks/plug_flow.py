@@ -21,8 +21,8 @@ import time
 import wallsd  # noqa: F401  (first, before numpy: it sets OpenBLAS's spin time, see wallsd/__init__.py)
 import numpy as np
 
-from wallsd.experiments import couette_cell, shear
-from wallsd.observables import velocity_profile
+from wallsd.experiments.couette import couette_cell, shear
+from wallsd.analysis.observables import velocity_profile
 from wallsd.scene import Scene
 
 

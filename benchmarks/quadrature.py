@@ -17,9 +17,9 @@ import time
 import wallsd  # noqa: F401  (first, before numpy: it sets OpenBLAS's spin time, see wallsd/__init__.py)
 import numpy as np
 
-from wallsd import slit
-from wallsd.experiments import couette_cell
-from wallsd.plan import make_plan
+from wallsd.walls import slit
+from wallsd.experiments.couette import couette_cell
+from wallsd.model.plan import make_plan
 
 RULES = {
     "reference (6 pts everywhere)": (1e300, 1e300, 1e300, 1e300),

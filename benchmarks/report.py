@@ -37,7 +37,7 @@ import wallsd  # noqa: F401  (first, before numpy: it sets OpenBLAS's spin time,
 import numpy as np
 
 from wallsd.dofs import DofMap
-from wallsd.slit import graded_walls, wall_corrected_mobility
+from wallsd.walls.slit import graded_walls, wall_corrected_mobility
 
 ROWS: dict[str, list] = {}
 
@@ -70,7 +70,7 @@ def static_patches(quick):
 
 def static_one_wall():
     from wallsd._kernels.mobility import self_block
-    from wallsd.blake import one_wall_self_mobility
+    from wallsd.hydro.blake import one_wall_self_mobility
 
     H, L, h = 30.0, 60.0, 2.0
     M0 = np.zeros((11, 11))
@@ -111,7 +111,7 @@ def static_images(quick):
 
 
 def static_cutoff():
-    from wallsd.configs import random_monolayer
+    from wallsd.experiments.packings import random_monolayer
 
     pos, radii, L = random_monolayer(25, 0.4, 14.0, seed=3, min_gap=0.01)
 
@@ -134,8 +134,8 @@ def static_cutoff():
 
 
 def dynamic(quick):
-    from wallsd.experiments import couette_cell, shear
-    from wallsd.observables import velocity_profile
+    from wallsd.experiments.couette import couette_cell, shear
+    from wallsd.analysis.observables import velocity_profile
 
     H = 14.0
     T = 2 * H  # two strain units
@@ -233,7 +233,7 @@ def write(out: Path, append: bool = False):
 
 def _warm_up():
     """Compile the numba kernels (or load them from the cache) outside every timed figure."""
-    from wallsd.experiments import couette_cell, shear
+    from wallsd.experiments.couette import couette_cell, shear
 
     w = graded_walls(6.0, 6.0, 3.0, 1.5, 1.5)
     for layout in (DofMap(1, "FTS", "none"), DofMap(1, "FTS", "monolayer")):

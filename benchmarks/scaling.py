@@ -23,8 +23,8 @@ import wallsd  # noqa: F401  (first, before numpy: it sets OpenBLAS's spin time,
 import numpy as np
 import scipy.linalg as sla
 
-from wallsd.experiments import couette_cell
-from wallsd.resistance import TIMINGS, FarFieldCache, reset_timings
+from wallsd.experiments.couette import couette_cell
+from wallsd.model.solve import TIMINGS, FarFieldCache, reset_timings
 
 
 HEADER = ("| N | patch edge / growth | patches | walls s (once) | solve with a far-field build s | "
@@ -35,8 +35,8 @@ HEADER = ("| N | patch edge / growth | patches | walls s (once) | solve with a f
 
 def measure(n, patch_size=1.0, growth=1.4):
     """One table row for n spheres with the given patch edge and growth."""
-    from wallsd import slit
-    from wallsd.slit import walls_for_scene
+    from wallsd.walls import slit
+    from wallsd.walls.slit import walls_for_scene
 
     sc = couette_cell(n, 0.4, height=19.6, seed=2, repulsion=(0.01, 227.0), patch_size=patch_size,
                       patch_growth=growth)

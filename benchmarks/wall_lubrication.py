@@ -24,8 +24,8 @@ import time
 import wallsd  # noqa: F401  (first, before numpy: it sets OpenBLAS's spin time, see wallsd/__init__.py)
 import numpy as np
 
-from wallsd.resistance import TIMINGS, reset_timings
-from wallsd.wall_lubrication import basis_tensors, plane_scalars
+from wallsd.model.solve import TIMINGS, reset_timings
+from wallsd.walls.lubrication import basis_tensors, plane_scalars
 
 ENTRIES = {"XA": (1, 1), "YA": (0, 0), "YB": (5, 0), "XC": (4, 4), "YC": (5, 5), "YG": (7, 0), "YH": (7, 5)}
 

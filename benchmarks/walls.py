@@ -23,7 +23,7 @@ import numpy as np
 import scipy.linalg as sla
 
 from wallsd.dofs import DofMap
-from wallsd.slit import graded_walls, wall_corrected_mobility
+from wallsd.walls.slit import graded_walls, wall_corrected_mobility
 
 H = 10.0
 PAR = 1 - 2.00824 / H + 3.34365 / H**3 - 5.41318 / H**5

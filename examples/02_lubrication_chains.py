@@ -8,7 +8,7 @@ Stokesian dynamics without lubrication lets the chain stretch. Runs in about a s
 """
 
 import wallsd
-from wallsd.chains import chain_axial_scene, sbt_axial_velocity
+from wallsd.experiments.chains import chain_axial_scene, sbt_axial_velocity
 
 
 def main(smoke: bool = False) -> dict:

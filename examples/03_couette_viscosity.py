@@ -14,7 +14,7 @@ from pathlib import Path
 
 
 import wallsd  # noqa: F401  (first, before numpy: it sets OpenBLAS's spin time, see wallsd/__init__.py)
-from wallsd.experiments import couette_cell, shear
+from wallsd.experiments.couette import couette_cell, shear
 
 
 #: Gap [a] that connects spheres (and spheres to walls) in the clusters marked on the trace; the
@@ -26,7 +26,7 @@ def spanning_by_threshold(sc, a, gaps=(0.1, 0.2, 0.3)):
     """(gap, fraction of frames with a spanning cluster, mean eta_r when spanning, otherwise)."""
     import numpy as np
 
-    from wallsd.observables import clusters, spanning_clusters
+    from wallsd.analysis.observables import clusters, spanning_clusters
 
     H, L, r = float(sc.walls.height), float(sc.walls.period), sc.spheres.radii
     rows = []
@@ -46,7 +46,7 @@ def main(smoke: bool = False, out_dir: str | Path = "examples_output") -> dict:
     else:  # the settings of the default `wallsd run`, to t = 1000
         sc = couette_cell(49, 0.4, seed=1, duration=1000.0, dt=1.0, far_field_refresh=0.1, repulsion=(0.01, 227.0))
     from wallsd.io.hdf5 import H5Writer
-    from wallsd.plan import make_plan
+    from wallsd.model.plan import make_plan
 
     res = shear(sc, writers=[H5Writer(out / "03_run.h5", sc, make_plan(sc))], cluster_gap=SPAN_GAP)
     a = res.arrays()

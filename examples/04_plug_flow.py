@@ -17,8 +17,8 @@ from pathlib import Path
 import wallsd  # noqa: F401  (first, before numpy: it sets OpenBLAS's spin time, see wallsd/__init__.py)
 import numpy as np
 
-from wallsd.experiments import couette_cell, shear
-from wallsd.observables import velocity_profile
+from wallsd.experiments.couette import couette_cell, shear
+from wallsd.analysis.observables import velocity_profile
 
 
 def main(smoke: bool = False, out_dir: str | Path = "examples_output") -> dict:

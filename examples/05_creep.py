@@ -13,7 +13,7 @@ this start). 25 spheres to t = 200: about 15 s here (benchmarks/examples_full.py
 from pathlib import Path
 
 import wallsd  # noqa: F401  (first, before numpy: it sets OpenBLAS's spin time, see wallsd/__init__.py)
-from wallsd.experiments import couette_cell, shear
+from wallsd.experiments.couette import couette_cell, shear
 
 
 def main(smoke: bool = False, out_dir: str | Path = "examples_output") -> dict:

@@ -86,8 +86,8 @@ def test_ctrl_c_prints_one_line_and_resume_completes(tmp_path):
 
 
 def test_progress_in_a_log_is_plain_lines_and_eta_excludes_start_up(monkeypatch):
-    from wallsd import progress
-    from wallsd.integrate import State
+    from wallsd.io import progress
+    from wallsd.dynamics.integrate import State
 
     clock = [0.0]
     monkeypatch.setattr(progress._time, "perf_counter", lambda: clock[0])
@@ -113,8 +113,8 @@ def test_progress_in_a_log_is_plain_lines_and_eta_excludes_start_up(monkeypatch)
 
 
 def test_progress_bar_on_a_terminal():
-    from wallsd import progress
-    from wallsd.integrate import State
+    from wallsd.io import progress
+    from wallsd.dynamics.integrate import State
 
     class Tty(io.StringIO):
         def isatty(self):

@@ -121,7 +121,7 @@ class _StopAt:
 def _interrupted_run(spec, steps):
     """Run a member's scene into its file and interrupt it after ``steps`` steps."""
     from wallsd.io.hdf5 import H5Writer
-    from wallsd.simulation import Simulation
+    from wallsd.dynamics.simulation import Simulation
 
     scene = member_scene(spec)
     sim = Simulation(scene)

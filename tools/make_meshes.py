@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from wallsd.walls import graded_edges, strip_mesh
+from wallsd.walls.mesh import graded_edges, strip_mesh
 
 OUT = Path(__file__).resolve().parents[1] / "meshes"
 

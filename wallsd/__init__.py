@@ -26,9 +26,9 @@ import os as _os
 _os.environ.setdefault("OPENBLAS_THREAD_TIMEOUT", "20")
 
 from .errors import MeshError, OverlapError, SceneError, SolverError, WallsdError
-from .mobility import GrandMatrix, grand_mobility
-from .plan import Plan, make_plan
-from .resistance import Solution, grand_resistance, solve
+from .hydro.mobility import GrandMatrix, grand_mobility
+from .model.plan import Plan, make_plan
+from .model.solve import Solution, grand_resistance, solve
 from .scene import Scene, default_scene, load_scene
 
 __version__ = "0.1.0"
@@ -57,7 +57,7 @@ __all__ = [
 
 def __getattr__(name):  # lazy: the simulation pulls in h5py
     if name == "Simulation":
-        from .simulation import Simulation
+        from .dynamics.simulation import Simulation
 
         return Simulation
     if name == "open_run":

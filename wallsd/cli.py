@@ -77,8 +77,8 @@ def _scene(path, overrides=None):
 
 def _cmd_run(args) -> int:
     from .io.hdf5 import H5Writer, read_scene_dict, read_state, resume_key
-    from .progress import ProgressWriter
-    from .simulation import Simulation
+    from .io.progress import ProgressWriter
+    from .dynamics.simulation import Simulation
 
     scene = _scene(args.scene, args.set)
     run = scene.run
@@ -144,7 +144,7 @@ def _print_viscosity(path) -> None:
     import h5py
     import numpy as np
 
-    from .observables import block_average
+    from .analysis.observables import block_average
 
     with h5py.File(path, "r", locking=False) as f:
         g = f["frames"]
@@ -159,14 +159,14 @@ def _print_viscosity(path) -> None:
 
 
 def _cmd_plan(args) -> int:
-    from .plan import make_plan
+    from .model.plan import make_plan
 
     print(make_plan(_scene(args.scene, args.set)))
     return 0
 
 
 def _cmd_check(args) -> int:
-    from .simulation import preflight
+    from .dynamics.simulation import preflight
 
     sc = _scene(args.scene, args.set)  # the scene's own checks (Scene validates on construction)
     plan = preflight(sc)  # and those a run makes before its first step (plan, walls and meshes)
@@ -175,7 +175,7 @@ def _cmd_check(args) -> int:
 
 
 def _cmd_cache(args) -> int:
-    from . import diskcache
+    from .walls import cache as diskcache
 
     if args.action == "clear":
         d = diskcache.cache_dir()
@@ -249,7 +249,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def _cmd_mesh(args) -> int:
     from .errors import MeshError
-    from .walls import PatchMesh, graded_edges, read_meshio, strip_mesh
+    from .walls.mesh import PatchMesh, graded_edges, read_meshio, strip_mesh
 
     if args.output is not None:
         if args.period is None or args.half_width is None:
@@ -318,7 +318,7 @@ def _cmd_report(args) -> int:
     import numpy as np
 
     from .io.hdf5 import OBSERVABLES, _open_run_file
-    from .observables import block_average
+    from .analysis.observables import block_average
 
     with _open_run_file(args.run) as f:
         g = f["frames"]
@@ -355,7 +355,7 @@ def _report_plots(run_path, out_dir, skip) -> None:
     import numpy as np
 
     from .io.vtk import read_run
-    from .observables import concentration_profile, pair_correlation, velocity_profile
+    from .analysis.observables import concentration_profile, pair_correlation, velocity_profile
     from .render import plot_profile, plot_trace
 
     run = read_run(run_path)

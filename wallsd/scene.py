@@ -479,7 +479,7 @@ class Walls:
             if self.patch_size != 0.5 or self.patch_growth != 1.3:
                 raise SceneError("[walls]: patch_size / patch_growth describe generated meshes; remove them when "
                                  "bottom_mesh / top_mesh are given")
-            from .walls import PatchMesh
+            from .walls.mesh import PatchMesh
 
             meshes = []
             for name, y in (("bottom_mesh", 0.0), ("top_mesh", float(self.height))):
@@ -578,7 +578,7 @@ class Scene:
                 raise SceneError(f"spheres {i[k]} and {j[k]} overlap across the periodic boundary x = 0 / x = "
                                  f"{self.walls.period:g} (scaled gap {xi[k]:.3g}); move them apart")
         if self.lubrication is not None and self.spheres.n > 1:
-            from .lubrication import RATIO_RANGE
+            from .hydro.lubrication import RATIO_RANGE
 
             r = self.spheres.radii
             ratio = float(r.max() / r.min())
@@ -908,7 +908,7 @@ def default_scene() -> Scene:
     benchmarks/couette.py). About 3.5 minutes on a 2-core machine (measured 2026-12-15: 2519
     steps, 209 s; the same run as example 03).
     """
-    from .experiments import couette_cell
+    from .experiments.couette import couette_cell
 
     return couette_cell(49, 0.4, seed=1, duration=1000.0, dt=1.0, far_field_refresh=0.1, repulsion=(0.01, 227.0),
                         output="wallsd_default.h5", name="classic-couette-cell")

@@ -15,7 +15,7 @@ Sweep file::
     output_dir = "sweep_phi"           # relative to the sweep file's folder (default: its stem)
     seeds = [1, 2, 3]                  # [cell] only (couette_cell's seed); default [0]
     base = "scene.toml"                # EITHER a scene file (relative to the sweep file) ...
-    [cell]                             # ... OR wallsd.experiments.couette_cell keyword arguments
+    [cell]                             # ... OR wallsd.experiments.couette.couette_cell keyword arguments
     n = 25
     phi_area = 0.4
     duration = 20.0
@@ -151,7 +151,7 @@ def _scene_keys() -> dict[str, tuple[str, ...]]:
 
 
 def _cell_keys() -> tuple[str, ...]:
-    from .experiments import couette_cell
+    from .experiments.couette import couette_cell
 
     return tuple(k for k in inspect.signature(couette_cell).parameters if k not in _CELL_RESERVED)
 
@@ -310,7 +310,7 @@ class Sweep:
 
         if ("base" in d) == ("cell" in d):
             raise SceneError("sweep: give exactly one of base = 'scene.toml' (a scene file) and a [cell] table "
-                             "(wallsd.experiments.couette_cell arguments)")
+                             "(wallsd.experiments.couette.couette_cell arguments)")
         base = cell = None
         if "base" in d:
             if not isinstance(d["base"], str):
@@ -412,7 +412,7 @@ class Sweep:
     def _check_cell(self) -> None:
         """Build the base cell (no grid values) once here, so that a bad [cell] is one clear error
         rather than a failure of every member."""
-        from .experiments import couette_cell
+        from .experiments.couette import couette_cell
 
         kw = dict(self.cell)
         kw.update({k[5:]: v for k, v in self.fixed if k.startswith("cell.")})
@@ -507,7 +507,7 @@ def member_scene(spec: dict):
     cell_over = {k[5:]: copy.deepcopy(v) for k, v in overrides if k.startswith("cell.")}
     scene_over = [(k, v) for k, v in overrides if not k.startswith("cell.")]
     if spec["cell"] is not None:
-        from .experiments import couette_cell
+        from .experiments.couette import couette_cell
 
         kw = copy.deepcopy(spec["cell"])
         kw.update(cell_over)
@@ -536,7 +536,7 @@ def file_status(scene, path) -> tuple[str, Any, str]:
     import h5py
 
     from .io.hdf5 import read_scene_dict, read_state, resume_key
-    from .simulation import finished
+    from .dynamics.simulation import finished
 
     path = Path(path)
     if not path.exists():
@@ -557,13 +557,13 @@ def file_status(scene, path) -> tuple[str, Any, str]:
 
 
 def member_stats(path, skip: float = 0.0) -> dict:
-    """Block averages (`wallsd.observables.block_average`) of a run file's per-frame rheology over
+    """Block averages (`wallsd.analysis.observables.block_average`) of a run file's per-frame rheology over
     the frames with t >= skip: {quantity: {mean, stderr, converged, samples} or None}, plus the
     frame count and the time range used."""
     import h5py
     import numpy as np
 
-    from .observables import block_average
+    from .analysis.observables import block_average
 
     with h5py.File(path, "r", locking=False) as f:
         g = f["frames"]
@@ -611,7 +611,7 @@ def run_member(spec: dict) -> dict:
     rec = _record(spec)
     try:
         from .io.hdf5 import H5Writer
-        from .simulation import Simulation
+        from .dynamics.simulation import Simulation
 
         scene = member_scene(spec)
         path = Path(spec["path"])
@@ -919,7 +919,7 @@ def _markdown(summary: dict) -> str:
     nf = len(summary["failed"])
     lines.append(f"{nm} member(s), {nf} failed; averages over frames with t >= {summary['skip']:g}; "
                  "`± seeds`: standard error over seeds, `± runs`: pooled block-average error of the runs "
-                 "(wallsd.observables.block_average).")
+                 "(wallsd.analysis.observables.block_average).")
     lines.append("")
     head = [*params, "seeds", "eta_r", "± seeds", "± runs", "N1", "± seeds", "± runs"]
     lines += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]

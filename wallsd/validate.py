@@ -33,7 +33,7 @@ def _jeffery(alpha: float) -> float:
 
 def run_checks(quick: bool = False) -> list[tuple[str, str, float, float]]:
     import wallsd
-    from wallsd.spherewall import gcb_functions, resistance_scalars
+    from wallsd.hydro.spherewall import gcb_functions, resistance_scalars
 
     rows = []
     sc = wallsd.Scene.from_dict({"spheres": {"positions": [[0, 0, 0]], "radius": 1.0, "forces": [[1, 0, 0]]}})
@@ -58,7 +58,7 @@ def run_checks(quick: bool = False) -> list[tuple[str, str, float, float]]:
     sol = wallsd.solve(sc)
     rows.append(("free sphere in shear at h = 1.5431 a", "GCB 1967 I+II: U/(gamma h) = 0.92187",
                  abs(sol.velocities[0, 0] / h / 0.92187 - 1), 2e-4))
-    from wallsd.rheology import observables
+    from wallsd.analysis.rheology import observables
 
     H = 40.0
     sc = wallsd.Scene.from_dict({
@@ -70,7 +70,7 @@ def run_checks(quick: bool = False) -> list[tuple[str, str, float, float]]:
                  abs((ob["eta_wall"] - 1) / (np.pi / H**2) / (5 / 3) - 1), 1e-3))
     rows.append(("wall-force vs stresslet viscosity", "reciprocal theorem", abs(ob["eta_wall"] - ob["eta_stresslet"]), 1e-12))
     from wallsd.dofs import DofMap
-    from wallsd.slit import graded_walls, wall_corrected_mobility
+    from wallsd.walls.slit import graded_walls, wall_corrected_mobility
 
     H, L = 10.0, 40.0
     walls = graded_walls(H, L, 20.0, 0.5, 1.3, x_centre=L / 2)

@@ -9,9 +9,9 @@ from tests.conftest import random_spheres
 from tests.reference.two_sphere_numpy import exact_resistance
 from wallsd.dofs import DofMap, tensor_to_components
 from wallsd.errors import OverlapError
-from wallsd.lubrication import lubrication_correction, pair_corrections
+from wallsd.hydro.lubrication import lubrication_correction, pair_corrections
 from wallsd.scene import Numerics
-from wallsd.twosphere import resistance_scalars
+from wallsd.hydro.twosphere import resistance_scalars
 
 EQ_TOL = 1e-10
 

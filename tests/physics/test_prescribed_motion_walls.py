@@ -32,9 +32,9 @@ import pytest
 import wallsd
 from wallsd import SceneError
 from wallsd.errors import OverlapError
-from wallsd.rheology import observables
+from wallsd.analysis.rheology import observables
 from wallsd.scene import Numerics, is_monolayer, monolayer_violation
-from wallsd.simulation import Simulation
+from wallsd.dynamics.simulation import Simulation
 
 MESH = {"patch_size": 1.0, "patch_growth": 1.4}
 
@@ -404,7 +404,7 @@ def test_wall_and_stresslet_routes_agree_with_fixed_spheres_and_repulsion():
                 angular_velocities={0: (0, 0, 0.1), 2: (0, 0, -0.3)}, forces={1: (0.3, 0.1, 0.0), 3: (0, -0.2, 0)},
                 symmetry="auto", interparticle={"F0": 1.0, "tau": 10.0})
     sol = wallsd.solve(sc)
-    from wallsd.resistance import external_forces
+    from wallsd.model.solve import external_forces
 
     assert np.abs(external_forces(sc)[0]).max() > 1.0  # the fixed sphere 0 is pushed hard by sphere 1
     ob = observables(sc, sol)

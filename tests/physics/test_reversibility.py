@@ -6,8 +6,8 @@ import dataclasses
 
 import numpy as np
 
-from wallsd.experiments import couette_cell
-from wallsd.simulation import Simulation
+from wallsd.experiments.couette import couette_cell
+from wallsd.dynamics.simulation import Simulation
 
 
 def test_forward_then_backward_shear_returns_every_sphere():

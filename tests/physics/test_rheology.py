@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import wallsd
-from wallsd.rheology import observables, particle_stress
+from wallsd.analysis.rheology import observables, particle_stress
 
 
 def _cell(positions, H, L, **kw):

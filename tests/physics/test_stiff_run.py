@@ -4,7 +4,7 @@ overlap, no wall contact, no NaN, and the two viscosity routes agree at every st
 
 import numpy as np
 
-from wallsd.experiments import couette_cell, shear
+from wallsd.experiments.couette import couette_cell, shear
 from wallsd.forces import near_pairs
 
 

@@ -19,7 +19,7 @@ import pytest
 
 import wallsd
 from wallsd.errors import OverlapError
-from wallsd.wall_lubrication import NAMES, basis_tensors, plane_resistance, plane_scalars
+from wallsd.walls.lubrication import NAMES, basis_tensors, plane_resistance, plane_scalars
 
 
 def _scene(positions, H, L, radii=1.0, top=(0.0, 0.0, 0.0), symmetry="none", **extra):
@@ -53,7 +53,7 @@ def test_lone_sphere_near_a_wall_is_the_exact_sphere_plane_resistance(eps):
 
 def test_no_jump_where_the_wall_correction_ends():
     # between half the cutoff and the cutoff the cell's own far-field extras are blended back in
-    # (wallsd.wall_lubrication.blend): crossing the cutoff (gap 2 a) changes the parallel
+    # (wallsd.walls.lubrication.blend): crossing the cutoff (gap 2 a) changes the parallel
     # resistance by no more than its smooth variation (without the blend: 2 % here)
     H = L = 19.6
     out = []
@@ -134,7 +134,7 @@ def test_stiff_polydisperse_pair_at_a_wall():
 
 
 def test_stiff_dense_monolayer():
-    from wallsd.configs import random_monolayer
+    from wallsd.experiments.packings import random_monolayer
 
     pos, radii, L = random_monolayer(25, 0.7, 12.0, min_gap=1e-4, wall_gap=1e-4, seed=5)
     sc = wallsd.Scene.from_dict({

@@ -105,7 +105,7 @@ def test_results_converge_with_image_count():
     M >= 6 for L = H = 8 a, Zc = 12 a), and then M = 6 and 8 agree much more closely."""
     pos = [[1.0, 2.0, 0.0], [3.4, 2.6, 0.0], [5.5, 5.1, 0.0]]
     s = {M: wallsd.solve(scene(pos, walls={"images": M})) for M in (2, 4, 6, 8)}
-    from wallsd.slit import walls_for_scene
+    from wallsd.walls.slit import walls_for_scene
     assert not walls_for_scene(scene(pos, walls={"images": 4}).walls).tail_active
     assert walls_for_scene(scene(pos, walls={"images": 6}).walls).tail_active
     d = {M: np.abs(s[M].velocities - s[8].velocities).max() for M in (2, 4, 6)}
@@ -142,7 +142,7 @@ def test_shipped_mesh_files_equal_generated_meshes(tmp_path):
 
 def test_mirror_pairing_halves_patch_unknowns_and_is_exact():
     from wallsd.dofs import DofMap
-    from wallsd.slit import graded_walls, wall_corrected_mobility
+    from wallsd.walls.slit import graded_walls, wall_corrected_mobility
 
     w = graded_walls(8.0, 8.0, 12.0, 1.0, 1.4, images=1)
     assert w.mirror_map is not None
@@ -178,7 +178,7 @@ def test_grand_matrices_between_walls_are_consistent():
 
 
 def direct_top_force(sc, sol):
-    from wallsd.rheology import wall_forces_direct
+    from wallsd.analysis.rheology import wall_forces_direct
 
     f = wall_forces_direct(sc, sol)
     return f[1], f[0]
@@ -246,7 +246,7 @@ def test_wrap_never_returns_x_equal_L():
 def test_direct_wall_forces_balance_the_net_force_including_the_normal_component():
     # a sphere pushed towards the bottom wall (and along x) in a cell at rest: the walls together
     # take the whole force (momentum balance per period), the near wall most of the normal load
-    from wallsd.rheology import wall_forces_direct
+    from wallsd.analysis.rheology import wall_forces_direct
 
     d = scene([[4.0, 2.5, 0.0]], walls={"top_velocity": [0.0, 0.0, 0.0]}).to_dict()
     d["spheres"]["forces"] = [[0.3, -1.0, 0.0]]

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from wallsd._kernels.mobility import self_block
-from wallsd.blake import one_wall_self_mobility
+from wallsd.hydro.blake import one_wall_self_mobility
 
 M0 = np.zeros((11, 11))
 self_block(1.0, M0)

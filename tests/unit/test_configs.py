@@ -1,4 +1,4 @@
-"""Random start configurations (wallsd.configs.random_monolayer)."""
+"""Random start configurations (wallsd.experiments.packings.random_monolayer)."""
 
 import math
 import time
@@ -6,7 +6,7 @@ import time
 import numpy as np
 import pytest
 
-from wallsd.configs import HEX_PACKING, random_monolayer
+from wallsd.experiments.packings import HEX_PACKING, random_monolayer
 from wallsd.errors import SceneError
 
 

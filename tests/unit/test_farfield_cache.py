@@ -1,9 +1,9 @@
-"""Multiple time stepping: the far-field cache (wallsd.resistance.FarFieldCache)."""
+"""Multiple time stepping: the far-field cache (wallsd.model.solve.FarFieldCache)."""
 
 import numpy as np
 
 import wallsd
-from wallsd.resistance import FarFieldCache
+from wallsd.model.solve import FarFieldCache
 
 
 def _scene(x):

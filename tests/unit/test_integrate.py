@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from wallsd.errors import OverlapError
-from wallsd.integrate import GAP_FLOOR, State, euler_step
+from wallsd.dynamics.integrate import GAP_FLOOR, State, euler_step
 
 
 def closing(k):

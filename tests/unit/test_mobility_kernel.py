@@ -7,7 +7,7 @@ import pytest
 from tests.conftest import random_spheres
 from tests.reference.mobility_numpy import grand_mobility_reference
 from wallsd.dofs import DofMap
-from wallsd.mobility import mobility_matrix
+from wallsd.hydro.mobility import mobility_matrix
 
 KERNEL_TOL = 1e-12  # relative to max |M|
 SYM_TOL = 1e-12

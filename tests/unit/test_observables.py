@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 from scipy.signal import lfilter
 
-from wallsd.configs import random_monolayer
+from wallsd.experiments.packings import random_monolayer
 from wallsd.errors import SceneError
-from wallsd.observables import (
+from wallsd.analysis.observables import (
     block_average,
     clusters,
     concentration_profile,

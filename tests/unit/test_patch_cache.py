@@ -3,7 +3,7 @@
 import numpy as np
 
 from wallsd.dofs import DofMap
-from wallsd.slit import graded_walls, wall_corrected_mobility
+from wallsd.walls.slit import graded_walls, wall_corrected_mobility
 
 
 def _M(walls):
@@ -42,7 +42,7 @@ def _entry(folder, name, size, mtime):
 
 
 def test_prune_removes_least_recently_used_first_and_keeps_other_files(tmp_path):
-    from wallsd import diskcache
+    from wallsd.walls import cache as diskcache
 
     a = _entry(tmp_path, "a", 1000, 100.0)
     b = _entry(tmp_path, "b", 1000, 200.0)
@@ -60,7 +60,7 @@ def test_prune_removes_least_recently_used_first_and_keeps_other_files(tmp_path)
 
 
 def test_clear_and_info(tmp_path, monkeypatch):
-    from wallsd import diskcache
+    from wallsd.walls import cache as diskcache
 
     monkeypatch.setenv("WALLSD_CACHE_DIR", str(tmp_path))
     monkeypatch.setenv("WALLSD_CACHE_MAX_MB", "1.5")
@@ -102,7 +102,7 @@ def test_patch_system_cholesky_route_equals_saddle_point_lu():
     K = [[W, B], [B^T, 0]] (used as the fallback) for both operations."""
     import scipy.linalg as sla
 
-    from wallsd.slit import PatchSystem
+    from wallsd.walls.slit import PatchSystem
 
     rng = np.random.default_rng(4)
     n, k, ns = 40, 3, 7
@@ -142,7 +142,7 @@ def test_mirror_projection_by_index_equals_dense_basis():
 def test_mirror_reduction_rows_equal_the_even_mode_projection():
     """For spheres in the plane z = 0 the monolayer rows coupled to one patch per mirror pair
     (`SlitWalls.mirror_reduction`) give exactly ``M_sp @ mirror_basis`` of the full patch set."""
-    from wallsd.slit import sphere_patch_coupling
+    from wallsd.walls.slit import sphere_patch_coupling
 
     w = graded_walls(6.0, 5.0, 3.0, 1.0, 1.5)
     pos = np.array([[1.0, 1.3, 0.0], [3.2, 4.1, 0.0]])

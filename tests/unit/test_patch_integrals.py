@@ -92,7 +92,7 @@ def test_tail_fast_assembly_equals_per_pair_blocks():
     """The image tail is assembled as a linear map of (1, r, <r r>, lap) read off
     `_slit_tail._blocks`; it must equal `_blocks` evaluated pair by pair (unequal radii, full
     and monolayer layouts, sphere-sphere and sphere-patch)."""
-    from wallsd import _slit_tail as T
+    from wallsd.walls import tail as T
 
     rng = np.random.default_rng(5)
     C = T.tail_tensor(12.0, 2)

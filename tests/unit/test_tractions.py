@@ -5,7 +5,7 @@ import numpy as np
 
 import wallsd
 from wallsd.io.vtk import read_pvd, write_vtk
-from wallsd.rheology import wall_forces_direct
+from wallsd.analysis.rheology import wall_forces_direct
 
 
 def test_patch_forces_in_frames_and_tractions_in_vtk(tmp_path):

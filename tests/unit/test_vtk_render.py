@@ -18,7 +18,7 @@ from wallsd.errors import SceneError, WallsdError
 from wallsd.io import vtk as wvtk
 from wallsd.io.hdf5 import H5Writer
 from wallsd.scene import Scene
-from wallsd.simulation import Simulation
+from wallsd.dynamics.simulation import Simulation
 
 FREE = {
     "name": "free-shear",
@@ -114,7 +114,7 @@ def test_vtk_free_spheres(runs, tmp_path):
 
 
 def test_vtk_walls(runs, tmp_path):
-    from wallsd.slit import walls_for_scene
+    from wallsd.walls.slit import walls_for_scene
 
     h = _h5(runs["slit"])
     pvd = wvtk.write_vtk(runs["slit"], tmp_path)

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from wallsd.errors import MeshError
-from wallsd.walls import PatchMesh, graded_edges, strip_mesh, validate_mesh
+from wallsd.walls.mesh import PatchMesh, graded_edges, strip_mesh, validate_mesh
 
 L, ZC = 20.0, 8.0
 

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 import wallsd
-from wallsd.chains import chain_axial_scene, chain_strain_scene, sbt_axial_velocity, sbt_stresslet_xy
+from wallsd.experiments.chains import chain_axial_scene, chain_strain_scene, sbt_axial_velocity, sbt_stresslet_xy
 
 GAP = 1e-5
 

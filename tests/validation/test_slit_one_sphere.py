@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from wallsd.dofs import DofMap
-from wallsd.slit import combined_mobility, graded_walls, wall_corrected_mobility
+from wallsd.walls.slit import combined_mobility, graded_walls, wall_corrected_mobility
 
 H = 10.0
 PAR = 1 - 2.00824 / H + 3.34365 / H**3 - 5.41318 / H**5
@@ -77,7 +77,7 @@ def wide_cell():
 @pytest.mark.parametrize("h", [2.0, 3.0])
 def test_near_one_wall_matches_blake_self_mobility(wide_cell, h):
     from wallsd._kernels.mobility import self_block
-    from wallsd.blake import one_wall_self_mobility
+    from wallsd.hydro.blake import one_wall_self_mobility
 
     Hw, L, walls = wide_cell
     d = DofMap(1, "FTS", "none")

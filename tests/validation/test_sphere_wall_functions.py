@@ -37,7 +37,7 @@ import numpy as np
 import pytest
 
 from wallsd.errors import SceneError
-from wallsd.spherewall import (
+from wallsd.hydro.spherewall import (
     APPROXIMATE,
     EXACT,
     FUNCTION_NAMES,
@@ -457,7 +457,7 @@ def test_signs_and_magnitudes_against_two_sphere_lambda_10():
     """Conventions: at small gaps every function has the sign of the two-sphere "11" function at
     lam = 10 (the largest tabulated ratio; xi = 2 eps/11) and a log slope between 0.6 and 1.6
     times it (the lambda -> infinity coefficients are 1.06-1.51 times the lambda = 10 ones)."""
-    from wallsd import twosphere
+    from wallsd.hydro import twosphere
     idx2 = {n: k for k, n in enumerate(twosphere.FUNCTION_NAMES)}
     lam = 10.0
     for eps in (1e-4, 1e-3):
@@ -519,7 +519,7 @@ def test_far_field_forms(h):
 def test_continuity_across_panel_joins():
     """No jump where the interpolation panels meet (including the near/far representation
     switch at eps = 1): relative 1e-11 (measured ~1e-13)."""
-    from wallsd.spherewall import _table
+    from wallsd.hydro.spherewall import _table
     for u in _table().breaks[1:-1]:
         e = math.exp(u)
         lo = resistance_scalars(e * (1 - 1e-14))

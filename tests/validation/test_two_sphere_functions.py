@@ -27,7 +27,7 @@ import math
 import numpy as np
 import pytest
 
-from wallsd.twosphere import (
+from wallsd.hydro.twosphere import (
     FUNCTION_NAMES,
     join_separations,
     near_field_constants,

@@ -197,7 +197,7 @@ def sphere_patch_rows(xa, aa, R, yq, L, M, gx, gw, out, y):
     1, 2, 3, 4 and 6 points in rows 0-4 (padded); column 6 of row 0 holds the distance
     thresholds, in patch sizes (diagonals), t0 < t1 < t2 < t3 in gw[0, 1:5]: 6 points within t0
     sizes (patches split to half the distance), 4 within t1, 3 within t2, 2 within t3, 1 beyond
-    (see `wallsd.slit.SPHERE_PATCH_RULE` for the values and their measured error).
+    (see `wallsd.walls.slit.SPHERE_PATCH_RULE` for the values and their measured error).
     ``y`` (3,) scratch."""
     y[1] = yq
     lx = R[1] - R[0]

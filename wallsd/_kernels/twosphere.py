@@ -197,7 +197,7 @@ def singular_coefficients(lam):
 
     Returns
     -------
-    (22, 3) float64 array, rows in the order of ``wallsd.twosphere.FUNCTION_NAMES``.
+    (22, 3) float64 array, rows in the order of ``wallsd.hydro.twosphere.FUNCTION_NAMES``.
     """
     l = float(lam)
     d = 1.0 + l

@@ -40,7 +40,7 @@ import numpy as np
 from .. import __version__
 
 
-#: Per-frame rheology written between walls (`wallsd.rheology.observables`); the last three
+#: Per-frame rheology written between walls (`wallsd.analysis.rheology.observables`); the last three
 #: need stresslets (FTS level).
 OBSERVABLES = ("shear_rate", "sigma_xy", "eta_wall", "eta_stresslet", "N1", "N2")
 
@@ -145,7 +145,7 @@ class H5Writer:
         for name in ("positions", "velocities", "angular_velocities", "forces", "torques"):
             g.create_dataset(name, (0, n, 3), maxshape=(None, n, 3), dtype="f8", chunks=(1, n, 3))
         if scene.walls is not None and scene.run.wall_tractions:
-            from ..slit import walls_for_scene
+            from ..walls.slit import walls_for_scene
 
             npch = walls_for_scene(scene.walls).n_patches
             g.create_dataset("wall_patch_forces", (0, npch, 3), maxshape=(None, npch, 3), dtype="f8",
@@ -187,7 +187,7 @@ class H5Writer:
         g["forces"][t] = solution.forces
         g["torques"][t] = solution.torques
         if "wall_patch_forces" in g:
-            from ..rheology import wall_patch_forces
+            from ..analysis.rheology import wall_patch_forces
 
             g["wall_patch_forces"][t] = wall_patch_forces(self.scene.with_positions(state.positions), solution)
         if self.has_s:
@@ -195,7 +195,7 @@ class H5Writer:
         if "wall_forces" in g:
             g["wall_forces"][t] = solution.wall_forces
             g["wall_velocities"][t] = solution.wall_velocities
-            from ..rheology import observables
+            from ..analysis.rheology import observables
 
             ob = observables(self.scene.with_positions(state.positions), solution)
             for name in OBSERVABLES:
@@ -272,7 +272,7 @@ def read_checkpoint(path):
 def read_state(path):
     """The integrator `State` stored in a run file's checkpoint (positions, time, step, the
     adaptive step proposed next and the far-field reference configuration), for an exact resume."""
-    from ..integrate import State
+    from ..dynamics.integrate import State
 
     with _open_run_file(path) as f:
         return State(*_checkpoint_fields(f["checkpoint"]))

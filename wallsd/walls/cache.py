@@ -21,7 +21,7 @@ import os
 from dataclasses import dataclass
 from pathlib import Path
 
-from .errors import SceneError
+from ..errors import SceneError
 
 __all__ = ["DEFAULT_MAX_MB", "cache_dir", "max_bytes", "entries", "touch", "prune", "clear", "CacheInfo", "info"]
 

@@ -8,11 +8,11 @@ from dataclasses import replace
 
 import numpy as np
 
-from .errors import OverlapError
+from ..errors import OverlapError
 from .integrate import State, euler_step, heun_step
-from .plan import make_plan
-from .resistance import FarFieldCache, solve
-from .scene import Scene
+from ..model.plan import make_plan
+from ..model.solve import FarFieldCache, solve
+from ..scene import Scene
 
 log = logging.getLogger(__name__)
 
@@ -38,7 +38,7 @@ def preflight(scene: Scene):
     and `Simulation` both call this. Returns the Plan."""
     plan = make_plan(scene)
     if scene.walls is not None:
-        from .slit import walls_for_scene
+        from ..walls.slit import walls_for_scene
 
         walls_for_scene(scene.walls)
     return plan
@@ -58,7 +58,7 @@ class Simulation:
     ----------
     scene : Scene
     writers : list of objects with ``frame(state, solution)``, ``checkpoint(state)`` and
-        ``close()`` (e.g. `wallsd.io.hdf5.H5Writer`, `wallsd.progress.ProgressWriter`)
+        ``close()`` (e.g. `wallsd.io.hdf5.H5Writer`, `wallsd.io.progress.ProgressWriter`)
     state : State or None, start from here (resume) instead of the scene's positions
     """
 
@@ -78,7 +78,7 @@ class Simulation:
     def _cell(self):
         if self.scene.walls is None:
             return None
-        from .geometry import SlitCell
+        from ..geometry import SlitCell
 
         return SlitCell(self.scene.walls.height, self.scene.walls.period)
 
@@ -109,7 +109,7 @@ class Simulation:
         def velocity(p):
             return self._solve_at(p).velocities
 
-        from . import resistance as _res
+        from ..model import solve as _res
 
         _res.reset_timings()
         t_start = _time.perf_counter()

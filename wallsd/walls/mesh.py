@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import MeshError
+from ..errors import MeshError
 
 SUPPORTED_CELLS = ("quad", "triangle")
 #: Relative tolerance of the geometric checks (in units of the strip size).

@@ -60,8 +60,8 @@ import math
 
 import numpy as np
 
-from ._packaged import load_table
-from ._kernels.twosphere import (
+from .._packaged import load_table
+from .._kernels.twosphere import (
     NFUNC,
     evaluate_pairs,
     family_coefficients,
@@ -214,7 +214,7 @@ def _raise_overlap(v):
     msg = (f"resistance_scalars: s = 2 r/(a1+a2) = {v!r} <= 2 means the spheres touch or "
            "overlap (gap <= 0); the resistance functions are defined only for s > 2")
     try:
-        from .errors import OverlapError
+        from ..errors import OverlapError
     except ImportError:  # pragma: no cover - errors module absent
         raise ValueError(msg) from None
     raise OverlapError(msg)

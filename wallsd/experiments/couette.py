@@ -11,7 +11,7 @@ particle-free cell.
   relative viscosities, N1, N2, the wall velocity, and the lubrication-connected clusters
   (largest size, whether one spans the gap), plus the positions and velocities for profiles.
 * `ShearResult.summary()` gives block-averaged means with standard errors
-  (`wallsd.observables.block_average`).
+  (`wallsd.analysis.observables.block_average`).
 """
 
 from __future__ import annotations
@@ -22,11 +22,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .configs import random_monolayer
-from .errors import SceneError
-from .observables import block_average, clusters, spanning_clusters
-from .rheology import observables
-from .scene import Scene
+from .packings import random_monolayer
+from ..errors import SceneError
+from ..analysis.observables import block_average, clusters, spanning_clusters
+from ..analysis.rheology import observables
+from ..scene import Scene
 
 #: Default surface gap [a] below which two spheres (or a sphere and a wall) count as connected in
 #: a cluster (`shear`'s ``cluster_gap``). The seed gives no number; in the classic cell the
@@ -53,7 +53,7 @@ def couette_cell(n: int = 49, phi_area: float = 0.4, *, height: float | None = N
     shear_stress : if given, set force instead: the top wall is driven by this shear stress
     seed : random start; lubrication : two-sphere and particle-wall lubrication
     repulsion : (F0, tau) of the interparticle repulsion, or None
-    polydisperse : (ratio, fraction) passed to `wallsd.configs.random_monolayer`
+    polydisperse : (ratio, fraction) passed to `wallsd.experiments.packings.random_monolayer`
     patch_size, patch_growth, images : the patch walls (`[walls]`)
     dt, tolerance, duration, steps : `[run]` (Heun, adaptive)
     far_field_refresh : `[numerics]` multiple time stepping
@@ -167,12 +167,12 @@ def shear(scene: Scene, *, writers=(), record_every: int = 1, cluster_gap: float
     Parameters
     ----------
     scene : Scene with [walls] (e.g. from `couette_cell`); its [run] sets the length
-    writers : extra writers (e.g. `wallsd.io.hdf5.H5Writer`, `wallsd.progress.ProgressWriter`)
+    writers : extra writers (e.g. `wallsd.io.hdf5.H5Writer`, `wallsd.io.progress.ProgressWriter`)
     record_every : record every this many steps
     cluster_gap : [a] surface gap (sphere-sphere and sphere-wall) below which spheres are
         connected, for ``largest_cluster`` and ``spanning``
     """
-    from .simulation import Simulation
+    from ..dynamics.simulation import Simulation
 
     if scene.walls is None:
         raise SceneError("shear: the scene has no [walls]; a Couette-cell experiment needs them")

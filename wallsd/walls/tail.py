@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .dofs import BASIS
+from ..dofs import BASIS
 
 EPS = np.zeros((3, 3, 3))
 EPS[0, 1, 2] = EPS[1, 2, 0] = EPS[2, 0, 1] = 1.0

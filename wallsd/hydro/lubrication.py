@@ -13,10 +13,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._kernels.lubrication import batched_pairs, scatter_pairs
-from .dofs import DofMap
-from .errors import OverlapError, SceneError
-from .forces import near_pairs
+from .._kernels.lubrication import batched_pairs, scatter_pairs
+from ..dofs import DofMap
+from ..errors import OverlapError, SceneError
+from ..forces import near_pairs
 
 #: Size ratios for which the two-sphere functions are tabulated (wallsd.twosphere).
 RATIO_RANGE = (0.1, 10.0)

@@ -6,7 +6,7 @@ U_bottom,x)/H`` (given for set velocity, solved for set force); mu = 1.
 
 **Wall route.** The force per period the top wall exerts on the fluid along x is the
 particle-free Couette force ``mu gamma L W`` plus the excess ``dF_x`` the spheres add
-(`wallsd.resistance.wall_forces_reciprocal`)::
+(`wallsd.model.solve.wall_forces_reciprocal`)::
 
     eta_r(wall) = 1 + dF_top,x / (mu gamma L W)
 
@@ -43,7 +43,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .forces import repulsion_pairs, wall_repulsion_forces
+from ..forces import repulsion_pairs, wall_repulsion_forces
 
 _EPS = np.zeros((3, 3, 3))
 _EPS[0, 1, 2] = _EPS[1, 2, 0] = _EPS[2, 0, 1] = 1.0
@@ -91,7 +91,7 @@ def particle_stress(scene, solution) -> np.ndarray:
     # fixed spheres: their forces on the fluid are outputs. The part the holder exerts (the force
     # on the fluid less the interparticle and wall repulsion on the sphere, whose dipoles are
     # already counted above) is a dipole about the bottom wall, like an applied force
-    from .resistance import external_forces
+    from ..model.solve import external_forces
 
     Ff = np.where(free[:, None], 0.0, solution.forces - external_forces(scene))
     dip[:, 1] += (Ff * x[:, 1:2]).sum(axis=0)
@@ -102,10 +102,10 @@ def wall_patch_forces(scene, solution) -> np.ndarray:
     """Deviation forces (P, 3) [force] each wall patch exerts on the fluid (bottom patches first,
     then top), beyond the uniform particle-free Couette traction; their sums per wall are
     `wall_forces_direct`."""
-    from .dofs import tensor_to_components
-    from .plan import make_plan
-    from .scene import Numerics
-    from .slit import patch_forces, walls_for_scene
+    from ..dofs import tensor_to_components
+    from ..model.plan import make_plan
+    from ..scene import Numerics
+    from ..walls.slit import patch_forces, walls_for_scene
 
     w = walls_for_scene(scene.walls)
     d = make_plan(scene.replace(numerics=Numerics(symmetry="none", level=scene.numerics.level))).dofs
@@ -122,7 +122,7 @@ def wall_forces_direct(scene, solution) -> np.ndarray:
     parts agree with the reciprocal theorem to 1 %, the shear-induced part to 5 % (the far, coarse
     patches); the sum over both walls balances the spheres' net force exactly. Costs one
     sphere-patch coupling and a solve with the full (not mirror-halved) patch system."""
-    from .slit import walls_for_scene
+    from ..walls.slit import walls_for_scene
 
     f = wall_patch_forces(scene, solution)
     nb = walls_for_scene(scene.walls).bottom.n_patches

@@ -9,8 +9,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 
-from .dofs import DofMap
-from .scene import Scene, is_monolayer
+from ..dofs import DofMap
+from ..scene import Scene, is_monolayer
 
 __all__ = ["Plan", "make_plan"]
 
@@ -105,7 +105,7 @@ def make_plan(scene: Scene, *, route: str | None = None) -> Plan:
     if sym == "monolayer":
         dropped.append("out-of-plane unknowns (z -> -z mirror symmetry)")
     if lub:
-        from .forces import near_pairs
+        from ..forces import near_pairs
 
         period = None if scene.walls is None else scene.walls.period
         npairs = len(near_pairs(scene.spheres.positions, scene.spheres.radii, scene.lubrication.cutoff, period)[0])
@@ -122,7 +122,7 @@ def make_plan(scene: Scene, *, route: str | None = None) -> Plan:
         dropped.append("walls")
     else:
         w = scene.walls
-        from .slit import walls_for_scene
+        from ..walls.slit import walls_for_scene
 
         sw = walls_for_scene(w)
         npatch = sw.n_patches

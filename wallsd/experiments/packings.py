@@ -41,9 +41,9 @@ import math
 
 import numpy as np
 
-from .errors import SceneError
-from .forces import near_pairs
-from .geometry import SlitCell
+from ..errors import SceneError
+from ..forces import near_pairs
+from ..geometry import SlitCell
 
 #: Densest packing of equal disks in the plane, pi / (2 sqrt 3) = 0.9069 [1].
 HEX_PACKING = math.pi / (2.0 * math.sqrt(3.0))

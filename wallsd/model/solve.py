@@ -32,12 +32,12 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.linalg as sla
 
-from .dofs import DofMap, components_to_tensor, tensor_to_components
-from .errors import SolverError
-from .forces import repulsion_forces, wall_repulsion_forces
-from .mobility import GrandMatrix, mobility_matrix
+from ..dofs import DofMap, components_to_tensor, tensor_to_components
+from ..errors import SolverError
+from ..forces import repulsion_forces, wall_repulsion_forces
+from ..hydro.mobility import GrandMatrix, mobility_matrix
 from .plan import Plan, make_plan
-from .scene import Scene
+from ..scene import Scene
 
 __all__ = ["Solution", "solve", "grand_resistance", "resistance_matrix"]
 
@@ -152,7 +152,7 @@ def far_field_matrix(scene: Scene, dofs: DofMap) -> np.ndarray:
     s = scene.spheres
     if scene.walls is None:
         return mobility_matrix(s.positions, s.radii, dofs)
-    from .slit import wall_corrected_mobility, walls_for_scene
+    from ..walls.slit import wall_corrected_mobility, walls_for_scene
 
     return wall_corrected_mobility(s.positions, s.radii, dofs, walls_for_scene(scene.walls))
 
@@ -236,7 +236,7 @@ class FarFieldCache:
 
 
 def _lubrication(scene: Scene, dofs: DofMap, out: np.ndarray) -> np.ndarray:
-    from .lubrication import lubrication_correction
+    from ..hydro.lubrication import lubrication_correction
 
     return lubrication_correction(scene.spheres.positions, scene.spheres.radii, dofs, scene.lubrication.cutoff,
                                   _period(scene), out=out)
@@ -259,7 +259,7 @@ def resistance_matrix(scene: Scene, plan: Plan | None = None, far: FarFieldCache
         with _timed("lubrication"):
             _lubrication(scene, plan.dofs, out=R)
         if scene.walls is not None and scene.lubrication.walls:
-            from .wall_lubrication import wall_correction
+            from ..walls.lubrication import wall_correction
 
             with _timed("wall_lubrication"):
                 wall_correction(scene, plan.dofs, M, out=R)

@@ -25,7 +25,7 @@ resistance.
 ``R_plane`` is assembled from the 11 scalar functions ``XA YA YB XC YC XG YG YH XM YM ZM`` (KK
 normalization) with the tensor forms of the two-sphere functions (the wall plays a second sphere
 of infinite radius, direction ``d`` from the sphere towards the wall). Seven are exact
-(`wallsd.spherewall.EXACT`). For XG, XM, YM, ZM no exact sphere-plane solution is available:
+(`wallsd.hydro.spherewall.EXACT`). For XG, XM, YM, ZM no exact sphere-plane solution is available:
 they are the one-wall far-field value (Blake image system, `wallsd.blake`, projected onto the
 same basis) plus their near-contact singular terms (the lambda -> infinity limits of the
 two-sphere lubrication forms; ZM has none), switched off smoothly by ``(1 - eps)^2`` at
@@ -34,20 +34,20 @@ next to it (XM, YM).
 
 The force of the gap acts on the wall: it is part of the spheres' force, torque and stresslet
 on the fluid, and enters the wall force through the reciprocal theorem
-(`wallsd.resistance.wall_forces_reciprocal`) like every other part of them.
+(`wallsd.model.solve.wall_forces_reciprocal`) like every other part of them.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from ._kernels.lubrication import _row_blocks
-from ._kernels.mobility import _basis
-from .blake import one_wall_self_mobility_unit
-from .dofs import DofMap
-from .errors import OverlapError
-from .spherewall import APPROXIMATE as _APPROXIMATE
-from .spherewall import FUNCTION_NAMES
+from .._kernels.lubrication import _row_blocks
+from .._kernels.mobility import _basis
+from ..hydro.blake import one_wall_self_mobility_unit
+from ..dofs import DofMap
+from ..errors import OverlapError
+from ..hydro.spherewall import APPROXIMATE as _APPROXIMATE
+from ..hydro.spherewall import FUNCTION_NAMES
 
 #: Order of the scalar functions, and those without an exact sphere-plane solution.
 NAMES, APPROXIMATE = FUNCTION_NAMES, _APPROXIMATE
@@ -126,9 +126,9 @@ def approximate_taper(eps):
 def plane_scalars(eps) -> np.ndarray:
     """The sphere-plane functions of `wallsd.spherewall` at scaled gap(s) ``eps``, (11,) for a
     float, (K, 11) for an array; below the tabulated range (gaps under 1e-6 a, reachable in a run
-    whose integrator allows gaps down to `wallsd.integrate.GAP_FLOOR`) from their near-contact
+    whose integrator allows gaps down to `wallsd.dynamics.integrate.GAP_FLOOR`) from their near-contact
     expansion ``a/eps + b ln(1/eps) + c0 + c1 eps ln(1/eps)``, whose error there is O(eps)."""
-    from .spherewall import GAP_RANGE, near_contact_expansion, resistance_scalars
+    from ..hydro.spherewall import GAP_RANGE, near_contact_expansion, resistance_scalars
 
     e = np.atleast_1d(np.asarray(eps, float))
     if not np.all(e > 0):

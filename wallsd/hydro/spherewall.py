@@ -54,8 +54,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from ._packaged import load_table
-from .errors import SceneError
+from .._packaged import load_table
+from ..errors import SceneError
 
 __all__ = [
     "FUNCTION_NAMES",

@@ -15,8 +15,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._kernels.mobility import fill_grand_mobility
-from .dofs import DofMap
+from .._kernels.mobility import fill_grand_mobility
+from ..dofs import DofMap
 
 __all__ = ["GrandMatrix", "mobility_matrix", "grand_mobility"]
 
@@ -72,9 +72,9 @@ def grand_mobility(scene) -> GrandMatrix:
     -------
     GrandMatrix with ``kind = "mobility"``: rows velocity-like labels, columns force-like.
     """
-    from .plan import make_plan
+    from ..model.plan import make_plan
 
-    from .resistance import far_field_matrix
+    from ..model.solve import far_field_matrix
 
     plan = make_plan(scene)
     dofs = plan.dofs

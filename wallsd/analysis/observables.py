@@ -15,9 +15,9 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .errors import SceneError
-from .forces import near_pairs
-from .geometry import SlitCell
+from ..errors import SceneError
+from ..forces import near_pairs
+from ..geometry import SlitCell
 
 # ----------------------------------------------------------------------------- helpers
 

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .scene import Scene
+from ..scene import Scene
 
 
 def slender_eps(n: int) -> float:

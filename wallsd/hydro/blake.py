@@ -30,7 +30,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._kernels.mobility import _basis
+from .._kernels.mobility import _basis
 
 _B = _basis()
 _EPS = np.zeros((3, 3, 3))

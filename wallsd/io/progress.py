@@ -1,6 +1,6 @@
 """Progress of a run, as a writer: a tqdm bar on a terminal, plain periodic lines in a log.
 
-`ProgressWriter` is handed to `wallsd.simulation.Simulation` like any writer (``frame``,
+`ProgressWriter` is handed to `wallsd.dynamics.simulation.Simulation` like any writer (``frame``,
 ``checkpoint``, ``close``). On a terminal it draws a tqdm bar over simulated time (or steps);
 when the stream is not a terminal (a log file, a pipe, a batch job) it writes one plain line
 every ``interval`` seconds and a last one at the end, so logs hold no carriage returns.

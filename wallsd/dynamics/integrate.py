@@ -26,8 +26,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import OverlapError
-from .forces import near_pairs
+from ..errors import OverlapError
+from ..forces import near_pairs
 
 MAX_HALVINGS = 8
 GAP_FLOOR = 1e-10

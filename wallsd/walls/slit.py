@@ -30,13 +30,13 @@ from functools import cached_property, lru_cache
 import numpy as np
 import scipy.linalg as sla
 
-from ._kernels.slit import assemble_patch_patch, assemble_sphere_patch, assemble_sphere_sphere
-from . import diskcache
-from .dofs import DofMap
-from .errors import MeshError
-from .geometry import SlitCell
-from ._slit_tail import add_patch_patch_tail, add_sphere_patch_tail, add_sphere_sphere_tail, tail_tensor
-from .walls import PatchMesh, graded_edges, strip_mesh
+from .._kernels.slit import assemble_patch_patch, assemble_sphere_patch, assemble_sphere_sphere
+from . import cache as diskcache
+from ..dofs import DofMap
+from ..errors import MeshError
+from ..geometry import SlitCell
+from .tail import add_patch_patch_tail, add_sphere_patch_tail, add_sphere_sphere_tail, tail_tensor
+from .mesh import PatchMesh, graded_edges, strip_mesh
 
 #: Gauss-Legendre points per direction for far patch-patch averages (sphere-patch averages pick
 #: 2, 4 or 6 points by distance, see wallsd._kernels.slit.sphere_patch_rows).
@@ -51,9 +51,9 @@ CACHE_MAX_BYTES = 512 * 2**20
 def _kernel_hash() -> str:
     import hashlib
 
-    here = Path(__file__).resolve().parent
+    here = Path(__file__).resolve().parents[1]  # the wallsd package folder
     h = hashlib.sha1()
-    for name in ("_kernels/patches.py", "_kernels/slit.py", "_slit_tail.py", "slit.py"):
+    for name in ("_kernels/patches.py", "_kernels/slit.py", "walls/tail.py", "walls/slit.py"):
         h.update((here / name).read_bytes())
     return h.hexdigest()[:12]
 
@@ -426,7 +426,7 @@ def wall_corrected_mobility(positions: np.ndarray, radii: np.ndarray, dofs: DofM
     try:
         np.linalg.cholesky(Meff)
     except np.linalg.LinAlgError:
-        from .errors import SolverError
+        from ..errors import SolverError
 
         raise SolverError(
             "the wall-corrected mobility is not positive definite: the wall discretisation is not "
@@ -466,7 +466,7 @@ def walls_for_scene(walls_cfg) -> SlitWalls:
     sw = _walls_for(float(w.height), float(w.period), float(w.near_half_width), float(w.patch_size),
                     float(w.patch_growth), int(w.images))
     if sw.n_patches > MAX_PATCHES:
-        from .errors import SceneError
+        from ..errors import SceneError
 
         raise SceneError(f"[walls]: the patch mesh has {sw.n_patches} patches (dense patch system of "
                          f"{(3 * sw.n_patches) ** 2 * 8 / 2**30:.1f} GiB); at most {MAX_PATCHES}: raise patch_size "
