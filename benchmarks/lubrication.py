@@ -26,7 +26,7 @@ from wallsd.dofs import DofMap
 from wallsd.forces import near_pairs
 from wallsd.hydro.lubrication import lubrication_correction, pair_corrections
 from wallsd.hydro.mobility import mobility_matrix
-from wallsd.model.solve import spd_inverse
+from wallsd.hydro.linalg import spd_inverse
 
 
 def monolayer(n, phi, rng):

@@ -19,7 +19,6 @@ import numpy as np
 
 from wallsd.walls import slit
 from wallsd.experiments.couette import couette_cell
-from wallsd.model.plan import make_plan
 
 RULES = {
     "reference (6 pts everywhere)": (1e300, 1e300, 1e300, 1e300),
@@ -33,8 +32,8 @@ RULES = {
 
 def main():
     sc = couette_cell(49, 0.4, seed=1, lubrication=False)
-    d = make_plan(sc).dofs
-    walls = slit.walls_for_scene(sc.walls)
+    model = wallsd.Model(sc)
+    d, walls = model.dofs, model.walls
     x, r = sc.spheres.positions, sc.spheres.radii
     out = {}
     for name, thr in RULES.items():

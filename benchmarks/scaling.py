@@ -24,7 +24,7 @@ import numpy as np
 import scipy.linalg as sla
 
 from wallsd.experiments.couette import couette_cell
-from wallsd.model.solve import TIMINGS, FarFieldCache, reset_timings
+from wallsd.model.build import _graded, build_walls
 
 
 HEADER = ("| N | patch edge / growth | patches | walls s (once) | solve with a far-field build s | "
@@ -35,42 +35,42 @@ HEADER = ("| N | patch edge / growth | patches | walls s (once) | solve with a f
 
 def measure(n, patch_size=1.0, growth=1.4):
     """One table row for n spheres with the given patch edge and growth."""
-    from wallsd.walls import slit
-    from wallsd.walls.slit import walls_for_scene
+    from dataclasses import replace
 
     sc = couette_cell(n, 0.4, height=19.6, seed=2, repulsion=(0.01, 227.0), patch_size=patch_size,
                       patch_growth=growth)
+    sc = sc.replace(numerics=replace(sc.numerics, far_field_refresh=1e9))  # build once, then cached
     t0 = time.perf_counter()
-    w = walls_for_scene(sc.walls)
+    w = build_walls(sc.walls)
     w.patch_system_mirror
     t_walls = time.perf_counter() - t0
-    wallsd.solve(sc, far=FarFieldCache(1e9))  # compile + first build
-    # best of several (the machine is shared and noisy): builds with a fresh cache each time,
+    wallsd.Model(sc).solve()  # compile + first build
+    # best of several (the machine is shared and noisy): builds with a fresh model each time,
     # then solves with the far field cached
     t_build = np.inf
     for _ in range(3 if n <= 200 else 1):
-        far = FarFieldCache(1e9)
+        model = wallsd.Model(sc)
         t0 = time.perf_counter()
-        wallsd.solve(sc, far=far)
+        model.solve()
         t_build = min(t_build, time.perf_counter() - t0)
     t_cached, split = np.inf, {}
     for _ in range(5):
-        reset_timings()
+        model.timings.clear()
         t0 = time.perf_counter()
-        wallsd.solve(sc, far=far)
+        model.solve()
         t = time.perf_counter() - t0
         if t < t_cached:
-            t_cached, split = t, dict(TIMINGS)
+            t_cached, split = t, dict(model.timings)
     # peak memory in a separate pass (tracemalloc slows Python-bound code): walls built afresh,
     # one solve with a far-field build
-    slit._walls_for.cache_clear()
+    _graded.cache_clear()
     tracemalloc.start()
-    w = walls_for_scene(sc.walls)
+    w = build_walls(sc.walls)
     w.patch_system_mirror
-    wallsd.solve(sc, far=FarFieldCache(1e9))
+    wallsd.Model(sc).solve()
     peak = tracemalloc.get_traced_memory()[1] / 2**20
     tracemalloc.stop()
-    slit._walls_for.cache_clear()
+    _graded.cache_clear()
     m = 6 * n
     A = np.random.default_rng(0).normal(size=(m, m))
     A = A @ A.T + m * np.eye(m)

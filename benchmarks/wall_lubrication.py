@@ -24,7 +24,6 @@ import time
 import wallsd  # noqa: F401  (first, before numpy: it sets OpenBLAS's spin time, see wallsd/__init__.py)
 import numpy as np
 
-from wallsd.model.solve import TIMINGS, reset_timings
 from wallsd.walls.lubrication import basis_tensors, plane_scalars
 
 ENTRIES = {"XA": (1, 1), "YA": (0, 0), "YB": (5, 0), "XC": (4, 4), "YC": (5, 5), "YG": (7, 0), "YH": (7, 5)}
@@ -48,11 +47,11 @@ def main():
     for eps in (1e-6, 1e-4, 1e-2, 0.1, 0.5, 1.0, 1.9, 3.0, 10.0, 30.0):
         sc = scene(eps)
         wallsd.grand_resistance(sc)  # warm-up: patch system factored, kernels compiled
-        reset_timings()
+        model = wallsd.Model(sc, route="resistance")
         t0 = time.perf_counter()
-        R = wallsd.grand_resistance(sc).matrix
+        R = model.resistance_matrix(sc.spheres.positions)
         t_r = time.perf_counter() - t0
-        t_w = TIMINGS.get("wall_lubrication", 0.0)
+        t_w = model.timings.get("wall_lubrication", 0.0)
         sc0 = scene(eps, walls=False)
         wallsd.grand_resistance(sc0)
         t0 = time.perf_counter()

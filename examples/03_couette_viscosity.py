@@ -13,7 +13,7 @@ to wall are marked (the bursts of the seed's figure). The run file goes to
 from pathlib import Path
 
 
-import wallsd  # noqa: F401  (first, before numpy: it sets OpenBLAS's spin time, see wallsd/__init__.py)
+import wallsd  # first, before numpy: it sets OpenBLAS's spin time (wallsd/__init__.py)
 from wallsd.experiments.couette import couette_cell, shear
 
 
@@ -46,9 +46,9 @@ def main(smoke: bool = False, out_dir: str | Path = "examples_output") -> dict:
     else:  # the settings of the default `wallsd run`, to t = 1000
         sc = couette_cell(49, 0.4, seed=1, duration=1000.0, dt=1.0, far_field_refresh=0.1, repulsion=(0.01, 227.0))
     from wallsd.io.hdf5 import H5Writer
-    from wallsd.model.plan import make_plan
 
-    res = shear(sc, writers=[H5Writer(out / "03_run.h5", sc, make_plan(sc))], cluster_gap=SPAN_GAP)
+    model = wallsd.Model(sc)  # built once: the walls, the plan, the far-field cache
+    res = shear(model, writers=[H5Writer(out / "03_run.h5", model)], cluster_gap=SPAN_GAP)
     a = res.arrays()
     s = res.summary(skip=0.0 if smoke else 50.0)
     print(f"{sc.n_spheres} spheres, H = {sc.walls.height:.3g}: {len(a['time'])} frames in {res.wall_time:.3g} s; "

@@ -85,6 +85,13 @@ def test_ctrl_c_prints_one_line_and_resume_completes(tmp_path):
         assert np.allclose(a["frames/positions"][-1], b["frames/positions"][-1], rtol=0, atol=1e-12)
 
 
+class _Frame:
+    """What a writer is handed (only the state matters to the progress writer)."""
+
+    def __init__(self, state):
+        self.state = state
+
+
 def test_progress_in_a_log_is_plain_lines_and_eta_excludes_start_up(monkeypatch):
     from wallsd.io import progress
     from wallsd.dynamics.integrate import State
@@ -95,10 +102,10 @@ def test_progress_in_a_log_is_plain_lines_and_eta_excludes_start_up(monkeypatch)
     pw = progress.ProgressWriter(100, stream=buf, duration=100.0, interval=10.0)
     x = np.zeros((1, 3))
     clock[0] = 500.0  # 500 s of start-up (compilation, walls) before the first frame
-    pw.frame(State(x, 0.0, 0), None)
+    pw.frame(_Frame(State(x, 0.0, 0)))
     for k in range(1, 101):
         clock[0] = 500.0 + k  # then 1 s per unit of simulated time
-        pw.frame(State(x, float(k), k), None)
+        pw.frame(_Frame(State(x, float(k), k)))
         if k == 10:
             # ETA from the rate since the first frame: 90 s left, not (510/10) x 90
             assert pw.eta(10.0, 100.0, clock[0]) == pytest.approx(90.0)
@@ -124,7 +131,7 @@ def test_progress_bar_on_a_terminal():
     pw = progress.ProgressWriter(5, stream=buf)
     assert pw.bar
     for k in range(6):
-        pw.frame(State(np.zeros((1, 3)), 0.1 * k, k), None)
+        pw.frame(_Frame(State(np.zeros((1, 3)), 0.1 * k, k)))
     pw.close()
     assert "5/5" in buf.getvalue() and "|" in buf.getvalue()
 

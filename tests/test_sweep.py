@@ -107,10 +107,10 @@ class _StopAt:
     def __init__(self, step):
         self.step = step
 
-    def frame(self, state, solution):
+    def frame(self, frame):
         pass
 
-    def checkpoint(self, state):
+    def checkpoint(self, state, model_state=None):
         if state.step >= self.step:
             raise _Interrupt
 
@@ -125,7 +125,7 @@ def _interrupted_run(spec, steps):
 
     scene = member_scene(spec)
     sim = Simulation(scene)
-    sim.writers = [H5Writer(spec["path"], scene, sim.plan), _StopAt(steps)]
+    sim.writers = [H5Writer(spec["path"], sim.model), _StopAt(steps)]
     try:
         sim.run()
     except _Interrupt:

@@ -3,12 +3,14 @@
 Public API (stable names):
 
 * `load_scene`, `Scene`, `default_scene` -- what to simulate
-* `solve` -> `Solution` -- one configuration: mobility, resistance and mixed problems
+* `Model` -- a scene built once (cell, walls, plan, caches); ``model.solve(positions)``
+* `solve` -> `Solution` -- one configuration in one line: mobility, resistance and mixed problems
 * `grand_mobility`, `grand_resistance` -> `GrandMatrix` -- the matrices with their labels
 * `make_plan` -> `Plan` -- which terms a scene needs, unknowns, estimated cost
 * `Simulation` -- time integration with writers
 * `open_run` -- read an HDF5 run file (frames, per-frame rheology, provenance, the scene)
-* `wallsd.experiments` -- Couette-cell experiments; `wallsd.rheology`, `wallsd.observables`
+* `wallsd.experiments` -- Couette-cell experiments; `wallsd.analysis` -- rheology, profiles,
+  clusters, block averages
 * errors: `WallsdError`, `SceneError`, `OverlapError`, `MeshError`, `SolverError`
 
 Reduced units: sphere radius a = 1, viscosity mu = 1 (see ARCHITECTURE.md).
@@ -26,16 +28,19 @@ import os as _os
 _os.environ.setdefault("OPENBLAS_THREAD_TIMEOUT", "20")
 
 from .errors import MeshError, OverlapError, SceneError, SolverError, WallsdError
-from .hydro.mobility import GrandMatrix, grand_mobility
+from .hydro.mobility import GrandMatrix
+from .model.model import Driving, Model, Solution
 from .model.plan import Plan, make_plan
-from .model.solve import Solution, grand_resistance, solve
-from .scene import Scene, default_scene, load_scene
+from .model.solve import grand_mobility, grand_resistance, solve
+from .scene import Scene, load_scene
 
 __version__ = "0.1.0"
 
 __all__ = [
+    "Driving",
     "GrandMatrix",
     "MeshError",
+    "Model",
     "OverlapError",
     "Plan",
     "Scene",
@@ -60,6 +65,10 @@ def __getattr__(name):  # lazy: the simulation pulls in h5py
         from .dynamics.simulation import Simulation
 
         return Simulation
+    if name == "default_scene":
+        from .experiments.couette import default_scene
+
+        return default_scene
     if name == "open_run":
         from .io.vtk import read_run
 

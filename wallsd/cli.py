@@ -6,7 +6,7 @@
     wallsd cache [info|clear]     the on-disk cache of factored patch systems
     ... and report, render, vtk, mesh, validate, sweep (``wallsd -h``)
 
-With no scene, ``wallsd run`` runs the built-in default scene (`wallsd.scene.default_scene`) and
+With no scene, ``wallsd run`` runs the built-in default scene (`wallsd.experiments.default_scene`) and
 writes ``wallsd_default.h5`` in the working directory. An existing output file is never
 replaced silently: pass ``--overwrite`` (or ``--resume`` to continue it).
 
@@ -56,14 +56,15 @@ def _kept(out: Path) -> str:
             n = int(f["frames/time"].shape[0]) if "frames/time" in f else 0
         from .io.hdf5 import read_state
 
-        st = read_state(out)
+        st, _ = read_state(out)
         return f"{out} holds {n} frames and the checkpoint of step {st.step} (t = {st.time:.6g})"
     except Exception as exc:  # the message must not fail: report what could not be read
         return f"{out} exists but could not be read back ({type(exc).__name__}: {exc})"
 
 
 def _scene(path, overrides=None):
-    from .scene import Scene, apply_overrides, default_scene, load_scene
+    from .experiments.couette import default_scene
+    from .scene import Scene, apply_overrides, load_scene
 
     if path is not None:
         return load_scene(path, overrides)
@@ -76,9 +77,9 @@ def _scene(path, overrides=None):
 
 
 def _cmd_run(args) -> int:
-    from .io.hdf5 import H5Writer, read_scene_dict, read_state, resume_key
-    from .io.progress import ProgressWriter
     from .dynamics.simulation import Simulation
+    from .io.hdf5 import H5Writer, resume_point
+    from .io.progress import ProgressWriter
 
     scene = _scene(args.scene, args.set)
     run = scene.run
@@ -88,26 +89,19 @@ def _cmd_run(args) -> int:
         run = dataclasses.replace(run, output=args.output)
     scene = scene.replace(run=run)
     out = Path(run.output)
-    state = None
+    state, model_state = None, None
     if args.resume:
-        if not out.is_file():
-            raise SceneError(f"--resume: output file {str(out)!r} does not exist; run without --resume first")
-        if resume_key(read_scene_dict(out)) != resume_key(scene.to_dict()):
-            raise SceneError(
-                f"--resume: {str(out)!r} was written by a different scene; resume with the same "
-                "scene (only [run] steps, the output path and the name may change) or write to a new --output"
-            )
-        state = read_state(out)
+        state, model_state = resume_point(out, scene)
     elif out.exists() and not args.overwrite:
         raise SceneError(
             f"output file {str(out)!r} exists; pass --resume to continue that run, --overwrite "
             "to replace it, or --output to write elsewhere"
         )
-    sim = Simulation(scene, state=state)
+    sim = Simulation(scene, state=state, model_state=model_state)
     if not args.quiet:
         print(f"wallsd: scene {scene.name!r}, {scene.n_spheres} spheres -> {out}", file=sys.stderr)
         print(sim.plan, file=sys.stderr)
-    writers = [H5Writer(out, scene, sim.plan, every=run.output_every, resume=state is not None)]
+    writers = [H5Writer(out, sim.model, resume=state is not None)]
     if not args.quiet:
         writers.append(ProgressWriter(run.steps, duration=run.duration))
     sim.writers = writers
@@ -159,9 +153,9 @@ def _print_viscosity(path) -> None:
 
 
 def _cmd_plan(args) -> int:
-    from .model.plan import make_plan
+    from .model.model import Model
 
-    print(make_plan(_scene(args.scene, args.set)))
+    print(Model(_scene(args.scene, args.set)).plan)
     return 0
 
 
@@ -169,7 +163,7 @@ def _cmd_check(args) -> int:
     from .dynamics.simulation import preflight
 
     sc = _scene(args.scene, args.set)  # the scene's own checks (Scene validates on construction)
-    plan = preflight(sc)  # and those a run makes before its first step (plan, walls and meshes)
+    plan = preflight(sc).plan  # and those a run makes before its first step (plan, walls and meshes)
     print(f"{args.scene}: ok ({sc.n_spheres} spheres, {plan.problem} problem, {plan.n_unknowns} unknowns)")
     return 0
 

@@ -66,7 +66,6 @@ __all__ = [
     "Run",
     "Scene",
     "load_scene",
-    "default_scene",
 ]
 
 #: Relative tolerance used to decide that a coordinate is exactly on the symmetry plane.
@@ -891,24 +890,3 @@ def load_scene(path: str | Path, overrides=None) -> Scene:
     if sc.name == "unnamed":
         sc = replace(sc, name=p.stem)
     return sc
-
-
-def default_scene() -> Scene:
-    """The built-in scene run by ``wallsd run`` with no arguments: the seed's classic Couette
-    cell (Brady & Bossis 1988, after Durlofsky & Brady 1989).
-
-    49 unit spheres (a monolayer, centres at z = 0) at areal fraction phi_A = 0.4 in a square
-    cell L = H = 19.6 a (a/H = 0.051), a random non-overlapping start (`wallsd.configs`, seed 1,
-    gaps >= 0.05 a); the top wall moves at dU = 1 (time in a/dU), the bottom is at rest;
-    two-sphere and particle-wall lubrication; a weak short-range repulsion (F0 = 0.01,
-    tau = 227) so that pairs squeezed for long times do not reach round-off gaps; patch walls of
-    edge 1.0 a growing by 1.4 out to |z| = 2H, images |n| <= 2; Heun steps dt <= 1 (tolerance
-    1e-3 a) to t = 1000 -- the seed's whole viscosity trace -- with the far field refreshed every
-    0.1 a of relative motion (multiple time stepping: measured to cost < 1e-4 a in the positions,
-    benchmarks/couette.py). About 3.5 minutes on a 2-core machine (measured 2026-12-15: 2519
-    steps, 209 s; the same run as example 03).
-    """
-    from .experiments.couette import couette_cell
-
-    return couette_cell(49, 0.4, seed=1, duration=1000.0, dt=1.0, far_field_refresh=0.1, repulsion=(0.01, 227.0),
-                        output="wallsd_default.h5", name="classic-couette-cell")

@@ -532,26 +532,30 @@ def member_scene(spec: dict):
 
 
 def file_status(scene, path) -> tuple[str, Any, str]:
-    """What to do with a member's file: ("new" | "done" | "resume" | "restart", State or None, why)."""
+    """What to do with a member's file: ("new" | "done" | "resume" | "restart", (State,
+    model_state) or None, why); the resume decision is `wallsd.io.hdf5.resume_point`'s."""
     import h5py
 
-    from .io.hdf5 import read_scene_dict, read_state, resume_key
     from .dynamics.simulation import finished
+    from .errors import SceneError
+    from .io.hdf5 import resume_point
 
     path = Path(path)
     if not path.exists():
         return "new", None, ""
     try:
-        stored = read_scene_dict(path)
-        state = read_state(path)
+        state = resume_point(path, scene)
         with h5py.File(path, "r", locking=False) as f:
             steps = f["frames/step"]
             last = int(steps[steps.shape[0] - 1]) if steps.shape[0] else -1
+    except SceneError as exc:
+        why = ("the file was written by a different scene" if "different scene" in str(exc)
+               else f"unreadable run file ({exc})")
+        return "restart", None, why
     except Exception as exc:  # unreadable, truncated or foreign file: run again
         return "restart", None, f"unreadable run file ({type(exc).__name__})"
-    if resume_key(stored) != resume_key(scene.to_dict()):
-        return "restart", None, "the file was written by a different scene"
-    if finished(scene.run, state.time, state.step) and (last == state.step or state.step % scene.run.output_every):
+    st = state[0]
+    if finished(scene.run, st.time, st.step) and (last == st.step or st.step % scene.run.output_every):
         return "done", state, ""
     return "resume", state, ""
 
@@ -618,18 +622,19 @@ def run_member(spec: dict) -> dict:
         what, state, why = file_status(scene, path)
         if what == "done":
             rec["status"] = "skipped"
-            rec["steps"], rec["time"] = int(state.step), float(state.time)
+            rec["steps"], rec["time"] = int(state[0].step), float(state[0].time)
         else:
             if what == "restart":
                 path.unlink()
                 rec["note"] = f"run again from the start: {why}"
                 state = None
-            sim = Simulation(scene, state=state)
-            sim.writers = [H5Writer(path, scene, sim.plan, every=scene.run.output_every, resume=state is not None)]
+            st, ms = state if state is not None else (None, None)
+            sim = Simulation(scene, state=st, model_state=ms)
+            sim.writers = [H5Writer(path, sim.model, resume=state is not None)]
             final = sim.run()
             rec["status"] = "resumed" if state is not None else "ran"
             if state is not None:
-                rec["note"] = f"continued from t = {state.time:.6g} (step {state.step})"
+                rec["note"] = f"continued from t = {st.time:.6g} (step {st.step})"
             rec["steps"], rec["time"] = int(final.step), float(final.time)
         rec["stats"] = member_stats(path, spec["skip"])
     except Exception as exc:

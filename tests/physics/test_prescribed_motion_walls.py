@@ -404,9 +404,7 @@ def test_wall_and_stresslet_routes_agree_with_fixed_spheres_and_repulsion():
                 angular_velocities={0: (0, 0, 0.1), 2: (0, 0, -0.3)}, forces={1: (0.3, 0.1, 0.0), 3: (0, -0.2, 0)},
                 symmetry="auto", interparticle={"F0": 1.0, "tau": 10.0})
     sol = wallsd.solve(sc)
-    from wallsd.model.solve import external_forces
-
-    assert np.abs(external_forces(sc)[0]).max() > 1.0  # the fixed sphere 0 is pushed hard by sphere 1
+    assert np.abs(wallsd.Model(sc).external_forces(sc.spheres.positions)[0]).max() > 1.0  # the fixed sphere 0 is pushed hard by sphere 1
     ob = observables(sc, sol)
     assert ob["eta_stresslet"] == pytest.approx(ob["eta_wall"], rel=1e-12, abs=1e-12)
     # momentum balance of the reciprocal wall forces: walls + spheres exert no net force on the fluid

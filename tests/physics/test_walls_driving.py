@@ -105,9 +105,9 @@ def test_results_converge_with_image_count():
     M >= 6 for L = H = 8 a, Zc = 12 a), and then M = 6 and 8 agree much more closely."""
     pos = [[1.0, 2.0, 0.0], [3.4, 2.6, 0.0], [5.5, 5.1, 0.0]]
     s = {M: wallsd.solve(scene(pos, walls={"images": M})) for M in (2, 4, 6, 8)}
-    from wallsd.walls.slit import walls_for_scene
-    assert not walls_for_scene(scene(pos, walls={"images": 4}).walls).tail_active
-    assert walls_for_scene(scene(pos, walls={"images": 6}).walls).tail_active
+    from wallsd.model.build import build_walls
+    assert not build_walls(scene(pos, walls={"images": 4}).walls).tail_active
+    assert build_walls(scene(pos, walls={"images": 6}).walls).tail_active
     d = {M: np.abs(s[M].velocities - s[8].velocities).max() for M in (2, 4, 6)}
     assert d[6] < d[4] / 5 and d[4] < d[2] and d[2] < 3e-4
     assert abs(s[6].wall_forces[1, 0] - s[8].wall_forces[1, 0]) < 2e-5 * abs(s[8].wall_forces[1, 0])

@@ -17,7 +17,8 @@ def test_patch_forces_in_frames_and_tractions_in_vtk(tmp_path):
         "run": {"steps": 2, "dt": 0.1, "wall_tractions": True},
     })
     h5 = tmp_path / "r.h5"
-    sim = wallsd.Simulation(sc, writers=[H5Writer(h5, sc, wallsd.make_plan(sc))])
+    model = wallsd.Model(sc)
+    sim = wallsd.Simulation(model, writers=[H5Writer(h5, model)])
     sim.run()
     run = wallsd.open_run(h5)
     assert run.forces.shape == (3, 2, 3) and np.allclose(run.forces[:, 0], [0.2, -0.5, 0.0])

@@ -38,7 +38,7 @@ SLIT = {
 def _simulate(d, path):
     scene = Scene.from_dict(d)
     sim = Simulation(scene)
-    sim.writers = [H5Writer(path, scene, sim.plan)]
+    sim.writers = [H5Writer(path, sim.model)]
     sim.run()
     return path
 
@@ -114,7 +114,7 @@ def test_vtk_free_spheres(runs, tmp_path):
 
 
 def test_vtk_walls(runs, tmp_path):
-    from wallsd.walls.slit import walls_for_scene
+    from wallsd.model.build import build_walls
 
     h = _h5(runs["slit"])
     pvd = wvtk.write_vtk(runs["slit"], tmp_path)
@@ -131,7 +131,7 @@ def test_vtk_walls(runs, tmp_path):
         np.testing.assert_array_equal(np.asarray(g.field_data["wall_forces"]), h["wall_forces"][t].ravel())
     # walls written once (the velocities are set), listed at every time
     assert len({str(e["file"]) for e in entries if e["part"] == 1}) == 1
-    sw = walls_for_scene(Scene.from_dict(SLIT).walls)
+    sw = build_walls(Scene.from_dict(SLIT).walls)
     H = SLIT["walls"]["height"]
     for which, (mesh, y) in enumerate(((sw.bottom, 0.0), (sw.top, H))):
         f = entries[1 + which]["file"]

@@ -50,71 +50,76 @@ _EPS[0, 1, 2] = _EPS[1, 2, 0] = _EPS[2, 0, 1] = 1.0
 _EPS[0, 2, 1] = _EPS[2, 1, 0] = _EPS[1, 0, 2] = -1.0
 
 
-def slab_thickness(scene) -> float:
-    """W [length]: ``[walls] slab`` or twice the largest radius (a monolayer)."""
-    w = scene.walls
-    return float(w.slab) if w.slab is not None else 2.0 * float(scene.spheres.radii.max())
+def as_model(model):
+    """A `wallsd.model.Model` as given, or one built from a Scene (for one-off use)."""
+    from ..model.model import Model
+    from ..scene import Scene
+
+    if isinstance(model, Scene):
+        return Model(model)
+    if not isinstance(model, Model):
+        raise TypeError(f"expected a wallsd Model (or a Scene), got {type(model).__name__}")
+    return model
 
 
-def cell_volume(scene) -> float:
-    """V = L H W [length^3]."""
-    w = scene.walls
-    return float(w.period) * float(w.height) * slab_thickness(scene)
+def _walled(model, what: str):
+    m = as_model(model)
+    if m.cell is None:
+        raise ValueError(f"{what}: the Couette-cell rheology needs [walls]")
+    return m
 
 
-def shear_rate(scene, solution) -> float:
+def cell_volume(model) -> float:
+    """V = L H W [length^3] (W the model's slab thickness: ``[walls] slab`` or 2 a_max)."""
+    m = _walled(model, "cell_volume")
+    return float(m.cell.period) * float(m.cell.height) * m.slab
+
+
+def shear_rate(model, solution) -> float:
     """gamma = (U_top,x - U_bottom,x)/H [1/time] of a solved configuration."""
+    m = _walled(model, "shear_rate")
     wv = solution.wall_velocities
-    return float(wv[1, 0] - wv[0, 0]) / float(scene.walls.height)
+    return float(wv[1, 0] - wv[0, 0]) / float(m.cell.height)
 
 
-def particle_stress(scene, solution) -> np.ndarray:
-    """The particle stress Pi (3, 3) [force/length^2] (module docstring). Needs stresslets
-    (FTS level) and walls."""
+def particle_stress(model, solution) -> np.ndarray:
+    """The particle stress Pi (3, 3) [force/length^2] (module docstring) of a solved
+    configuration (at ``solution.positions``). Needs stresslets (FTS level) and walls."""
     if solution.stresslets is None:
         raise ValueError("particle_stress needs stresslets: use [numerics] level = 'FTS'")
-    V = cell_volume(scene)
+    m = _walled(model, "particle_stress")
+    V = cell_volume(m)
     Pi = solution.stresslets.sum(axis=0) + 0.5 * np.einsum("jkl,l->jk", _EPS, solution.torques.sum(axis=0))
-    x = scene.spheres.positions
-    F_app = np.array(scene.spheres.forces, float)
-    free = ~scene.spheres.fixed
+    x = solution.positions
+    H = float(m.cell.height)
+    F_app = np.array(m.scene.spheres.forces, float)
+    free = ~m.fixed
     F_app[~free] = 0.0
     dip = np.zeros((3, 3))
     dip[:, 1] = (F_app * x[:, 1:2]).sum(axis=0)
-    if scene.interparticle is not None:
-        ip = scene.interparticle
-        i, j, rvec, fj = repulsion_pairs(x, scene.spheres.radii, ip.F0, ip.tau, float(scene.walls.period))
+    ip = m.scene.interparticle
+    if ip is not None:
+        i, j, rvec, fj = repulsion_pairs(x, m.radii, ip.F0, ip.tau, m.period)
         dip += np.einsum("pj,pk->jk", fj, rvec)
         if ip.walls:  # wall-sphere repulsion: a normal force dipole about the wall that exerts it
-            _, fb, ft = wall_repulsion_forces(x, scene.spheres.radii, float(scene.walls.height), ip.F0, ip.tau)
-            dip[1, 1] += float(np.sum(fb * x[:, 1]) + np.sum(ft * (x[:, 1] - float(scene.walls.height))))
+            _, fb, ft = wall_repulsion_forces(x, m.radii, H, ip.F0, ip.tau)
+            dip[1, 1] += float(np.sum(fb * x[:, 1]) + np.sum(ft * (x[:, 1] - H)))
     # fixed spheres: their forces on the fluid are outputs. The part the holder exerts (the force
     # on the fluid less the interparticle and wall repulsion on the sphere, whose dipoles are
     # already counted above) is a dipole about the bottom wall, like an applied force
-    from ..model.solve import external_forces
-
-    Ff = np.where(free[:, None], 0.0, solution.forces - external_forces(scene))
+    Ff = np.where(free[:, None], 0.0, solution.forces - m.external_forces(x))
     dip[:, 1] += (Ff * x[:, 1:2]).sum(axis=0)
     return (Pi - dip) / V
 
 
-def wall_patch_forces(scene, solution) -> np.ndarray:
+def wall_patch_forces(model, solution) -> np.ndarray:
     """Deviation forces (P, 3) [force] each wall patch exerts on the fluid (bottom patches first,
     then top), beyond the uniform particle-free Couette traction; their sums per wall are
-    `wall_forces_direct`."""
-    from ..dofs import tensor_to_components
-    from ..model.plan import make_plan
-    from ..scene import Numerics
-    from ..walls.slit import patch_forces, walls_for_scene
-
-    w = walls_for_scene(scene.walls)
-    d = make_plan(scene.replace(numerics=Numerics(symmetry="none", level=scene.numerics.level))).dofs
-    S = -tensor_to_components(solution.stresslets) if solution.stresslets is not None else None
-    P = d.pack(solution.forces, solution.torques, S)
-    return patch_forces(scene.spheres.positions, scene.spheres.radii, d, w, P).reshape(-1, 3)
+    `wall_forces_direct` (`wallsd.model.Model.wall_patch_forces`)."""
+    return _walled(model, "wall_patch_forces").wall_patch_forces(solution)
 
 
-def wall_forces_direct(scene, solution) -> np.ndarray:
+def wall_forces_direct(model, solution) -> np.ndarray:
     """Excess force per period on [bottom, top] wall (2, 3) [force] as the *direct* sum of the
     patch deviation forces (the momentum-balance route; exerted by each wall on the fluid). It is
     the only route to the wall-normal component (the reciprocal theorem needs a normal wall motion
@@ -122,29 +127,28 @@ def wall_forces_direct(scene, solution) -> np.ndarray:
     parts agree with the reciprocal theorem to 1 %, the shear-induced part to 5 % (the far, coarse
     patches); the sum over both walls balances the spheres' net force exactly. Costs one
     sphere-patch coupling and a solve with the full (not mirror-halved) patch system."""
-    from ..walls.slit import walls_for_scene
-
-    f = wall_patch_forces(scene, solution)
-    nb = walls_for_scene(scene.walls).bottom.n_patches
+    m = _walled(model, "wall_forces_direct")
+    f = m.wall_patch_forces(solution)
+    nb = m.walls.bottom.n_patches
     return np.stack([f[:nb].sum(axis=0), f[nb:].sum(axis=0)])
 
 
-def observables(scene, solution) -> dict:
+def observables(model, solution) -> dict:
     """Per-configuration rheology of a Couette cell: ``shear_rate``, ``eta_wall``,
     ``eta_stresslet``, ``N1``, ``N2`` (particle normal stress differences, [force/length^2]),
     ``sigma_xy`` (top-wall shear stress [force/length^2]) and the top-wall excess force ``dF_top``
-    (3,). Viscosities are NaN at zero shear rate."""
-    if scene.walls is None:
-        raise ValueError("observables: the Couette-cell rheology needs [walls]")
-    g = shear_rate(scene, solution)
-    L, W = float(scene.walls.period), slab_thickness(scene)
+    (3,). Viscosities are NaN at zero shear rate. ``model``: the `Model` that gave ``solution``
+    (or its Scene)."""
+    m = _walled(model, "observables")
+    g = shear_rate(m, solution)
+    L, W = float(m.cell.period), m.slab
     dF = solution.wall_forces[1]
     sigma = g + dF[0] / (L * W)
     out = {"shear_rate": g, "sigma_xy": sigma, "dF_top": np.array(dF)}
     with np.errstate(divide="ignore", invalid="ignore"):
         out["eta_wall"] = sigma / g if g != 0 else np.nan
         if solution.stresslets is not None:
-            Pi = particle_stress(scene, solution)
+            Pi = particle_stress(m, solution)
             out["eta_stresslet"] = 1.0 + Pi[0, 1] / g if g != 0 else np.nan
             out["N1"] = Pi[0, 0] - Pi[1, 1]
             out["N2"] = Pi[1, 1] - Pi[2, 2]

@@ -46,15 +46,15 @@ class State:
     time : float [time]
     step : int, number of completed steps
     dt : float or None [time], the step the adaptive integrator proposes next
-    far_ref : (N, 3) or None, the configuration at which the cached far field was last built
-        (multiple time stepping); stored with the checkpoint so that a resumed run is exact
+
+    What the model caches (the far-field reference configuration of multiple time stepping) is
+    the model's (`wallsd.model.Model.state_dict`), not the integrator's.
     """
 
     positions: np.ndarray
     time: float = 0.0
     step: int = 0
     dt: float | None = None
-    far_ref: np.ndarray | None = None
 
 
 def _swept_overlap(x_old: np.ndarray, x_new: np.ndarray, radii: np.ndarray, period=None):
@@ -274,3 +274,63 @@ def heun_step(velocity_fn, state: State, radii: np.ndarray, dt: float, tol: floa
         f"{who}: {reason} at t = {state.time:.6g} even with the step reduced to {h:.3g} "
         f"(from dt = {dt:g}); {advice}"
     )
+
+
+class Euler:
+    """Fixed-step forward Euler with the overlap policy (`euler_step`).
+
+    Parameters
+    ----------
+    dt : float [time]; radii : (N,) [length]; cell : SlitCell or None; fixed : (N,) bool or None
+    advice : str, what an OverlapError suggests
+    """
+
+    name = "euler"
+
+    def __init__(self, dt: float, radii, *, cell=None, fixed=None, advice: str = "reduce dt", stats=None):
+        self.dt, self.radii, self.cell, self.fixed, self.advice = float(dt), np.asarray(radii, float), cell, fixed, advice
+        self.stats = stats if stats is not None else {}
+
+    def step(self, velocity_fn, state: State, U0, until: float | None = None) -> tuple[State, float]:
+        """Advance one step from ``state`` (velocities ``U0`` there), not beyond time ``until``.
+        Returns (new state, step taken)."""
+        h = self.dt if until is None else min(self.dt, until - state.time)
+        new, _ = euler_step(velocity_fn, state, self.radii, h, U0=U0, advice=self.advice, cell=self.cell,
+                            fixed=self.fixed)
+        return new, h
+
+
+class Heun:
+    """Adaptive Heun (explicit trapezoid, second order) with the embedded Euler error estimate and
+    the overlap policy (`heun_step`); the step it proposes next travels in ``State.dt``.
+
+    Parameters
+    ----------
+    dt_max : float [time], the largest step (and the first one tried)
+    tolerance : float [length], the largest accepted local error of any sphere
+    radii, cell, fixed, advice : as for `Euler`; stats : dict of counters (rejections, solves)
+    """
+
+    name = "rk2"
+
+    def __init__(self, dt_max: float, tolerance: float, radii, *, cell=None, fixed=None, advice: str = "reduce dt",
+                 stats=None):
+        self.dt_max, self.tolerance = float(dt_max), float(tolerance)
+        self.radii, self.cell, self.fixed, self.advice = np.asarray(radii, float), cell, fixed, advice
+        self.stats = stats if stats is not None else {}
+
+    def step(self, velocity_fn, state: State, U0, until: float | None = None) -> tuple[State, float]:
+        h = state.dt or self.dt_max
+        if until is not None:
+            h = min(h, until - state.time)
+        new, _, h_done, nxt = heun_step(velocity_fn, state, self.radii, h, self.tolerance, U0=U0,
+                                        dt_max=self.dt_max, advice=self.advice, cell=self.cell, stats=self.stats,
+                                        fixed=self.fixed)
+        return State(new.positions, new.time, new.step, nxt), h_done
+
+
+def make_integrator(run, radii, *, cell=None, fixed=None, advice: str = "reduce dt", stats=None):
+    """The integrator a scene's ``[run]`` asks for: `Euler` (``integrator = "euler"``) or `Heun`."""
+    if run.integrator == "euler":
+        return Euler(run.dt, radii, cell=cell, fixed=fixed, advice=advice, stats=stats)
+    return Heun(run.dt, run.tolerance, radii, cell=cell, fixed=fixed, advice=advice, stats=stats)

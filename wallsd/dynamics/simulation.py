@@ -1,21 +1,29 @@
-"""The loop: a state, the model (`wallsd.solve`), an integrator and writers on a cadence."""
+"""The loop: a model, a state, one integrator and writers on a cadence.
+
+Data path of one step: ``model.solve(state.positions) -> Solution``; a `Frame` (state, solution
+and the rheology computed from them once, on first use) goes to every writer; the integrator
+advances the state (solving again at its trial points); the new state and the model's
+checkpoint data (``model.state_dict()``) go to every writer's ``checkpoint``.
+"""
 
 from __future__ import annotations
 
 import logging
 import time as _time
-from dataclasses import replace
+from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
+from ..analysis.rheology import observables as _rheology
 from ..errors import OverlapError
-from .integrate import State, euler_step, heun_step
-from ..model.plan import make_plan
-from ..model.solve import FarFieldCache, solve
+from ..model.model import Model, Solution
 from ..scene import Scene
+from .integrate import State, make_integrator
 
 log = logging.getLogger(__name__)
 
+__all__ = ["Simulation", "Frame", "finished", "preflight", "STALL_FRACTION", "STALL_STEPS"]
 
 #: A run whose adaptive steps stay below dt * STALL_FRACTION for STALL_STEPS steps in a row is
 #: stopped with an OverlapError (it would otherwise crawl at the gap floor).
@@ -31,56 +39,82 @@ def finished(run, time: float, step: int, target: int | None = None) -> bool:
     return step >= (run.steps if target is None else target)
 
 
-def preflight(scene: Scene):
+def preflight(scene: Scene) -> Model:
     """Every check a run makes before its first step, without the heavy work: the scene is
-    already validated on construction; here the plan is made and the walls are meshed (mesh
+    validated on construction; building its `Model` makes the plan and meshes the walls (mesh
     files read and checked, the patch-count limit applied; nothing is factored). ``wallsd check``
-    and `Simulation` both call this. Returns the Plan."""
-    plan = make_plan(scene)
-    if scene.walls is not None:
-        from ..walls.slit import walls_for_scene
+    and `Simulation` both go through this. Returns the Model."""
+    return Model(scene)
 
-        walls_for_scene(scene.walls)
-    return plan
+
+@dataclass(eq=False)
+class Frame:
+    """What the writers of one frame are handed: the state, the solution there, and (computed
+    once, on first use, shared by all writers) the Couette-cell rheology and the wall patch forces.
+
+    Attributes
+    ----------
+    state : State; solution : Solution; model : Model
+    observables : dict or None, `wallsd.analysis.rheology.observables` (None without walls)
+    wall_patch_forces : (P, 3) or None, when ``[run] wall_tractions`` is on
+    """
+
+    state: State
+    solution: Solution
+    model: Model = field(repr=False)
+
+    @cached_property
+    def observables(self) -> dict | None:
+        if self.model.cell is None:
+            return None
+        return _rheology(self.model, self.solution)
+
+    @cached_property
+    def wall_patch_forces(self) -> np.ndarray | None:
+        if self.model.cell is None or not self.model.scene.run.wall_tractions:
+            return None
+        return self.model.wall_patch_forces(self.solution)
 
 
 class Simulation:
-    """Integrate a scene in time.
+    """Integrate a model (or a scene: its model is built) in time.
 
     Free spheres move with the solved velocities; fixed spheres (``[spheres] fixed``) with their
     prescribed ones (the solve returns those for them), so they advance by exactly ``U t``;
     between walls every sphere is wrapped into 0 <= x < L after each step. A prescribed velocity
     that carries a fixed sphere into a wall stops the run with an OverlapError naming the sphere
-    (`wallsd.integrate`); one that carries it out of the wall near region in z is the scene's
-    SceneError at the first configuration beyond it.
+    (`wallsd.dynamics.integrate`).
 
     Parameters
     ----------
-    scene : Scene
-    writers : list of objects with ``frame(state, solution)``, ``checkpoint(state)`` and
+    model : Model or Scene
+    writers : objects with ``frame(frame: Frame)``, ``checkpoint(state, model_state)`` and
         ``close()`` (e.g. `wallsd.io.hdf5.H5Writer`, `wallsd.io.progress.ProgressWriter`)
     state : State or None, start from here (resume) instead of the scene's positions
+    model_state : dict or None, the model's checkpoint data to restore (resume)
+    integrator : object with ``step(velocity_fn, state, U0, until) -> (State, h)`` or None (the
+        one ``[run]`` asks for, `wallsd.dynamics.integrate.make_integrator`)
     """
 
-    def __init__(self, scene: Scene, writers=(), state: State | None = None):
-        self.scene = scene
-        self.plan = preflight(scene)
+    def __init__(self, model, writers=(), state: State | None = None, *, model_state: dict | None = None,
+                 integrator=None):
+        self.model = model if isinstance(model, Model) else preflight(model)
+        self.scene = self.model.scene
+        self.plan = self.model.plan
         self.writers = list(writers)
-        self.state = state or State(np.array(scene.spheres.positions), 0.0, 0)
+        self.state = state or State(np.array(self.scene.spheres.positions), 0.0, 0)
         self.last_solution = None
-        self.far = FarFieldCache(scene.numerics.far_field_refresh)
-        if self.state.far_ref is not None:
-            # resumed run: rebuild the cached far field where the interrupted run had built it
-            self.far.matrix(scene.with_positions(self.state.far_ref), self.plan.dofs)
+        if model_state:
+            self.model.load_state_dict(model_state)
         self.stats = {"solves": 0, "rejected_error": 0, "rejected_overlap": 0}
+        self.integrator = integrator or make_integrator(self.scene.run, self.model.radii, cell=self.model.cell,
+                                                        fixed=self.model.fixed, advice=self._advice,
+                                                        stats=self.stats)
 
     @property
-    def _cell(self):
-        if self.scene.walls is None:
-            return None
-        from ..geometry import SlitCell
-
-        return SlitCell(self.scene.walls.height, self.scene.walls.period)
+    def far(self):
+        """The model's far-field cache (multiple time stepping)."""
+        return self.model.far
 
     @property
     def _advice(self) -> str:
@@ -92,68 +126,53 @@ class Simulation:
             return "reduce dt, or add the [interparticle] repulsion to keep a minimum gap"
         return "reduce dt (the repulsion range is 1/tau; steps must resolve it)"
 
-    def _solve_at(self, positions):
-        return solve(self.scene.with_positions(positions), far=self.far)
-
     def _done(self, target) -> bool:
         return finished(self.scene.run, self.state.time, self.state.step, target)
+
+    def _frame(self, sol: Solution) -> None:
+        fr = Frame(self.state, sol, self.model)
+        for w in self.writers:
+            w.frame(fr)
 
     def run(self, steps: int | None = None) -> State:
         """Advance ``steps`` steps (default: the scene's ``[run] steps`` minus those done, or up
         to ``[run] duration``)."""
-        sc = self.scene
-        run = sc.run
+        run = self.scene.run
         target = run.steps if steps is None else self.state.step + steps
-        radii = sc.spheres.radii
+        model = self.model
 
         def velocity(p):
-            return self._solve_at(p).velocities
+            return model.solve(p).velocities
 
-        from ..model import solve as _res
-
-        _res.reset_timings()
+        model.timings.clear()
+        builds0 = model.far.builds
         t_start = _time.perf_counter()
         short = 0
         try:
             while not self._done(target):
-                sol = self._solve_at(self.state.positions)
+                sol = model.solve(self.state.positions)
                 self.stats["solves"] += 1
-                for w in self.writers:
-                    w.frame(self.state, sol)
-                h = run.dt
-                if run.integrator == "euler":
-                    if run.duration is not None:
-                        h = min(h, run.duration - self.state.time)
-                    new, _ = euler_step(velocity, self.state, radii, h, U0=sol.velocities,
-                                        advice=self._advice, cell=self._cell, fixed=sc.spheres.fixed)
-                else:
-                    h = self.state.dt or run.dt
-                    if run.duration is not None:
-                        h = min(h, run.duration - self.state.time)
-                    new, _, h_done, nxt = heun_step(velocity, self.state, radii, h, run.tolerance, U0=sol.velocities,
-                                                    dt_max=run.dt, advice=self._advice, cell=self._cell,
-                                                    stats=self.stats, fixed=sc.spheres.fixed)
-                    new = replace(new, dt=nxt)
+                self._frame(sol)
+                new, h_done = self.integrator.step(velocity, self.state, sol.velocities, until=run.duration)
+                if self.integrator.name == "rk2":
                     short = short + 1 if h_done < run.dt * STALL_FRACTION else 0
                     if short >= STALL_STEPS:
                         raise OverlapError(
                             f"the run stalled at t = {new.time:.6g}: {short} steps in a row shorter than "
                             f"dt x {STALL_FRACTION:g} (spheres pressed against each other or a wall down to the "
                             f"gap floor); {self._advice}")
-                if self.far._ref is not None and self.far.refresh > 0:
-                    new = replace(new, far_ref=np.array(self.far._ref))
                 self.state = new
+                ms = model.state_dict()
                 for w in self.writers:
-                    w.checkpoint(self.state)
-            final = self._solve_at(self.state.positions)
+                    w.checkpoint(self.state, ms)
+            final = model.solve(self.state.positions)
             self.last_solution = final
-            for w in self.writers:
-                w.frame(self.state, final)
+            self._frame(final)
         finally:
             for w in self.writers:
                 w.close()
-        self.stats["far_field_builds"] = self.far.builds
-        tim = dict(_res.TIMINGS)
+        self.stats["far_field_builds"] = model.far.builds - builds0
+        tim = dict(model.timings)
         tim["total"] = _time.perf_counter() - t_start
         tim["other"] = tim["total"] - sum(v for k, v in tim.items() if k != "total")
         self.stats["timings"] = tim

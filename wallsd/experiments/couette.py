@@ -25,7 +25,8 @@ import numpy as np
 from .packings import random_monolayer
 from ..errors import SceneError
 from ..analysis.observables import block_average, clusters, spanning_clusters
-from ..analysis.rheology import observables
+from ..dynamics.simulation import Simulation
+from ..model.model import Model
 from ..scene import Scene
 
 #: Default surface gap [a] below which two spheres (or a sphere and a wall) count as connected in
@@ -132,11 +133,12 @@ class _Recorder:
         self.every = every
         self.gap = float(cluster_gap)
 
-    def frame(self, state, sol) -> None:
+    def frame(self, frame) -> None:
+        state, sol = frame.state, frame.solution
         if state.step % self.every:
             return
-        sc = self.res.scene.with_positions(state.positions)
-        ob = observables(sc, sol)
+        ob = frame.observables
+        cell = frame.model.cell
         r = self.res
         if r.time and r.time[-1] == state.time:
             return
@@ -146,42 +148,62 @@ class _Recorder:
         r.N1.append(ob.get("N1", np.nan))
         r.N2.append(ob.get("N2", np.nan))
         r.wall_velocity.append(float(sol.wall_velocities[1, 0]))
-        x, a = state.positions, sc.spheres.radii
-        lab = clusters(x, a, float(sc.walls.period), self.gap)
+        x, a = state.positions, frame.model.radii
+        lab = clusters(x, a, float(cell.period), self.gap)
         r.largest_cluster.append(int(np.bincount(lab).max()))
-        span = spanning_clusters(x, a, lab, float(sc.walls.height), self.gap)
+        span = spanning_clusters(x, a, lab, float(cell.height), self.gap)
         r.spanning.append(len(span) > 0)
         r.positions.append(np.array(x))
         r.velocities.append(np.array(sol.velocities))
 
-    def checkpoint(self, state) -> None:
+    def checkpoint(self, state, model_state=None) -> None:
         pass
 
     def close(self) -> None:
         pass
 
 
-def shear(scene: Scene, *, writers=(), record_every: int = 1, cluster_gap: float = CLUSTER_GAP) -> ShearResult:
-    """Run a Couette-cell scene (set velocity or set force) and record its rheology per step.
+def shear(model, *, writers=(), record_every: int = 1, cluster_gap: float = CLUSTER_GAP) -> ShearResult:
+    """Run a Couette cell (set velocity or set force) and record its rheology per step.
 
     Parameters
     ----------
-    scene : Scene with [walls] (e.g. from `couette_cell`); its [run] sets the length
-    writers : extra writers (e.g. `wallsd.io.hdf5.H5Writer`, `wallsd.io.progress.ProgressWriter`)
+    model : `wallsd.model.Model` or Scene with [walls] (e.g. from `couette_cell`); its [run]
+        sets the length
+    writers : extra writers (e.g. `wallsd.io.hdf5.H5Writer` of the same model,
+        `wallsd.io.progress.ProgressWriter`)
     record_every : record every this many steps
     cluster_gap : [a] surface gap (sphere-sphere and sphere-wall) below which spheres are
         connected, for ``largest_cluster`` and ``spanning``
     """
-    from ..dynamics.simulation import Simulation
-
+    scene = model.scene if isinstance(model, Model) else model
     if scene.walls is None:
         raise SceneError("shear: the scene has no [walls]; a Couette-cell experiment needs them")
     if not (np.isfinite(cluster_gap) and cluster_gap >= 0):
         raise SceneError(f"shear: cluster_gap must be a finite gap >= 0 [a], got {cluster_gap!r}")
     res = ShearResult(scene)
-    sim = Simulation(scene, writers=[_Recorder(res, record_every, cluster_gap), *writers])
+    sim = Simulation(model, writers=[_Recorder(res, record_every, cluster_gap), *writers])
     t0 = _time.perf_counter()
     sim.run()
     res.wall_time = _time.perf_counter() - t0
     res.stats = dict(sim.stats)
     return res
+
+
+def default_scene() -> Scene:
+    """The built-in scene run by ``wallsd run`` with no arguments: the seed's classic Couette
+    cell (Brady & Bossis 1988, after Durlofsky & Brady 1989).
+
+    49 unit spheres (a monolayer, centres at z = 0) at areal fraction phi_A = 0.4 in a square
+    cell L = H = 19.6 a (a/H = 0.051), a random non-overlapping start (`wallsd.experiments.packings`, seed 1,
+    gaps >= 0.05 a); the top wall moves at dU = 1 (time in a/dU), the bottom is at rest;
+    two-sphere and particle-wall lubrication; a weak short-range repulsion (F0 = 0.01,
+    tau = 227) so that pairs squeezed for long times do not reach round-off gaps; patch walls of
+    edge 1.0 a growing by 1.4 out to |z| = 2H, images |n| <= 2; Heun steps dt <= 1 (tolerance
+    1e-3 a) to t = 1000 -- the seed's whole viscosity trace -- with the far field refreshed every
+    0.1 a of relative motion (multiple time stepping: measured to cost < 1e-4 a in the positions,
+    benchmarks/couette.py). About 3.5 minutes on a 2-core machine (measured 2026-12-15: 2519
+    steps, 209 s; the same run as example 03).
+    """
+    return couette_cell(49, 0.4, seed=1, duration=1000.0, dt=1.0, far_field_refresh=0.1, repulsion=(0.01, 227.0),
+                        output="wallsd_default.h5", name="classic-couette-cell")

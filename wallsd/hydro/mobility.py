@@ -18,7 +18,7 @@ import numpy as np
 from .._kernels.mobility import fill_grand_mobility
 from ..dofs import DofMap
 
-__all__ = ["GrandMatrix", "mobility_matrix", "grand_mobility"]
+__all__ = ["GrandMatrix", "mobility_matrix"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -60,23 +60,3 @@ def mobility_matrix(positions: np.ndarray, radii: np.ndarray, dofs: DofMap) -> n
     out = np.empty((dofs.size, dofs.size))
     fill_grand_mobility(pos, rad, dofs.local, out)
     return out
-
-
-def grand_mobility(scene) -> GrandMatrix:
-    """The far-field grand mobility of a scene's configuration, at the scene's level and symmetry:
-    M-infinity, or between walls the wall-corrected mobility (patches eliminated). It never
-    includes lubrication: with ``[lubrication]`` on, `wallsd.grand_resistance` is M^-1 plus the
-    pair corrections, not the inverse of this matrix.
-
-    Returns
-    -------
-    GrandMatrix with ``kind = "mobility"``: rows velocity-like labels, columns force-like.
-    """
-    from ..model.plan import make_plan
-
-    from ..model.solve import far_field_matrix
-
-    plan = make_plan(scene)
-    dofs = plan.dofs
-    M = far_field_matrix(scene, dofs)
-    return GrandMatrix(M, dofs.velocity_labels(), dofs.force_labels(), dofs, "mobility")

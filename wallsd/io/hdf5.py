@@ -95,20 +95,22 @@ def git_commit() -> str:
 
 
 class H5Writer:
-    """Append frames to an HDF5 run file, flushing after each.
+    """Append frames to an HDF5 run file, flushing after each. It writes what it is handed (the
+    `wallsd.dynamics.simulation.Frame`: state, solution, rheology) and computes nothing.
 
     Parameters
     ----------
     path : str or Path
-    scene : Scene
-    plan : Plan
-    every : int, write a frame every this many steps
+    model : `wallsd.model.Model` of the run (its scene, plan and walls describe the file)
+    every : int, write a frame every this many steps (default: the scene's ``[run] output_every``)
     resume : bool, append to an existing file (written by the same scene) instead of creating
     """
 
-    def __init__(self, path, scene, plan, *, every: int = 1, resume: bool = False):
+    def __init__(self, path, model, *, every: int | None = None, resume: bool = False):
+        scene, plan = model.scene, model.plan
         self.path = Path(path)
-        self.every = every
+        self.every = scene.run.output_every if every is None else int(every)
+        self.model = model
         self.scene = scene
         self.plan = plan
         self.resume = resume
@@ -145,9 +147,7 @@ class H5Writer:
         for name in ("positions", "velocities", "angular_velocities", "forces", "torques"):
             g.create_dataset(name, (0, n, 3), maxshape=(None, n, 3), dtype="f8", chunks=(1, n, 3))
         if scene.walls is not None and scene.run.wall_tractions:
-            from ..walls.slit import walls_for_scene
-
-            npch = walls_for_scene(scene.walls).n_patches
+            npch = self.model.walls.n_patches
             g.create_dataset("wall_patch_forces", (0, npch, 3), maxshape=(None, npch, 3), dtype="f8",
                              chunks=(1, npch, 3))
         if self.has_s:
@@ -165,8 +165,9 @@ class H5Writer:
         c.attrs["step"] = 0
         self.f.flush()
 
-    def frame(self, state, solution) -> None:
-        """Write one frame (the state and the solution at that state) if it is due."""
+    def frame(self, frame) -> None:
+        """Write one frame (the state, the solution at that state and its rheology) if it is due."""
+        state, solution = frame.state, frame.solution
         if self.f is None:
             self._open()
         if state.step % self.every:
@@ -187,39 +188,38 @@ class H5Writer:
         g["forces"][t] = solution.forces
         g["torques"][t] = solution.torques
         if "wall_patch_forces" in g:
-            from ..analysis.rheology import wall_patch_forces
-
-            g["wall_patch_forces"][t] = wall_patch_forces(self.scene.with_positions(state.positions), solution)
+            g["wall_patch_forces"][t] = frame.wall_patch_forces
         if self.has_s:
             g["stresslets"][t] = solution.stresslets
         if "wall_forces" in g:
             g["wall_forces"][t] = solution.wall_forces
             g["wall_velocities"][t] = solution.wall_velocities
-            from ..analysis.rheology import observables
-
-            ob = observables(self.scene.with_positions(state.positions), solution)
+            ob = frame.observables
             for name in OBSERVABLES:
                 if name in g:
                     g[name][t] = ob[name]
         self.f.flush()
 
-    def checkpoint(self, state) -> None:
-        """Record the state reached (every step) so that the run can be resumed exactly."""
+    def checkpoint(self, state, model_state: dict | None = None) -> None:
+        """Record the state reached (every step) and the model's checkpoint data
+        (`wallsd.model.Model.state_dict`: the far-field reference configuration) so that the run
+        can be resumed exactly."""
         if self.f is None:
             self._open()
         c = self.f["checkpoint"]
+        far_ref = (model_state or {}).get("far_ref")
         # the packed record first, in one write: a kill before the flush below leaves either the
         # old or the new state there, never positions of one step with the step count of another
-        c["state"][...] = _pack_state(state.positions, state.time, state.step, state.dt, state.far_ref)
+        c["state"][...] = _pack_state(state.positions, state.time, state.step, state.dt, far_ref)
         c["positions"][...] = state.positions
         c.attrs["time"] = state.time
         c.attrs["step"] = state.step
         c.attrs["dt"] = np.nan if state.dt is None else state.dt
-        if state.far_ref is not None:
+        if far_ref is not None:
             if "far_ref" not in c:
-                c.create_dataset("far_ref", data=state.far_ref)
+                c.create_dataset("far_ref", data=far_ref)
             else:
-                c["far_ref"][...] = state.far_ref
+                c["far_ref"][...] = far_ref
         self.f.flush()
 
     def close(self) -> None:
@@ -270,12 +270,38 @@ def read_checkpoint(path):
 
 
 def read_state(path):
-    """The integrator `State` stored in a run file's checkpoint (positions, time, step, the
-    adaptive step proposed next and the far-field reference configuration), for an exact resume."""
+    """(State, model_state) stored in a run file's checkpoint: the integrator's `State`
+    (positions, time, step, the adaptive step proposed next) and the model's checkpoint data
+    (``{"far_ref": ...}``, `wallsd.model.Model.load_state_dict`), for an exact resume."""
     from ..dynamics.integrate import State
 
     with _open_run_file(path) as f:
-        return State(*_checkpoint_fields(f["checkpoint"]))
+        x, t, step, dt, far = _checkpoint_fields(f["checkpoint"])
+    return State(x, t, step, dt), {"far_ref": far}
+
+
+def resume_point(path, scene):
+    """The one resume rule (``wallsd run --resume`` and sweeps): the (State, model_state) from
+    which ``scene``'s run in ``path`` continues exactly. Raises SceneError saying why it cannot:
+    no such file, not a readable run file, or a file written by a different scene (only the name,
+    ``[run] steps``, ``duration`` and ``output`` may differ, `resume_key`)."""
+    from ..errors import SceneError
+
+    path = Path(path)
+    if not path.is_file():
+        raise SceneError(f"--resume: output file {str(path)!r} does not exist; run without --resume first")
+    try:
+        stored = read_scene_dict(path)
+        state = read_state(path)
+    except SceneError:
+        raise
+    except Exception as exc:  # truncated or foreign file
+        raise SceneError(f"{str(path)!r} is an unreadable run file ({type(exc).__name__}: {exc})") from None
+    if resume_key(stored) != resume_key(scene.to_dict()):
+        raise SceneError(
+            f"--resume: {str(path)!r} was written by a different scene; resume with the same scene (only "
+            "[run] steps, the output path and the name may change) or write to a new --output")
+    return state
 
 
 def resume_key(scene_dict: dict) -> dict:

@@ -79,7 +79,8 @@ class ProgressWriter:
         return f"step {state.step}/{self.total}, t = {state.time:.4g}"
 
     # -- writer interface ---------------------------------------------------------------------
-    def frame(self, state, solution) -> None:
+    def frame(self, frame) -> None:
+        state = frame.state
         now = _time.perf_counter()
         done, target = self._progress(state)
         first = self._t0 is None
@@ -106,7 +107,7 @@ class ProgressWriter:
         self.stream.write(f"wallsd: {100 * frac:5.1f} %  {self._where(state)}  elapsed {format_seconds(el)}  {tail}\n")
         self.stream.flush()
 
-    def checkpoint(self, state) -> None:
+    def checkpoint(self, state, model_state=None) -> None:
         pass
 
     def close(self) -> None:

@@ -24,7 +24,7 @@ between walls, ``wall_velocities`` (6,) and ``wall_forces`` (6,) = bottom (x, y,
 (x, y, z) (flattened because VTK's readers cannot parse the range metadata its writers put on
 multi-component arrays containing NaN, and the wall-normal force is NaN until it is computed).
 
-Wall files (written with meshio, the meshes of `wallsd.walls.slit.walls_for_scene`) carry cell data
+Wall files (written with meshio, the meshes of `wallsd.model.build.build_walls`) carry cell data
 ``wall_velocity`` (P, 3) [velocity] (uniform over a wall), ``patch_area`` (P,) [length^2],
 ``wall`` (P,) int (0 bottom, 1 top) and, for runs with ``[run] wall_tractions = true``,
 ``traction`` (P, 3) [force/length^2]: the traction each patch exerts on the fluid (the uniform
@@ -203,9 +203,9 @@ def run_walls(run: RunFrames):
     """(bottom, top) `wallsd.walls.mesh.PatchMesh` of the run's scene, or None without walls."""
     if run.scene_dict.get("walls") is None:
         return None
-    from ..walls.slit import walls_for_scene
+    from ..model.build import build_walls
 
-    sw = walls_for_scene(scene_of_run(run).walls)  # cheap: the patch system is built lazily
+    sw = build_walls(scene_of_run(run).walls)  # cheap: the patch system is built lazily
     return sw.bottom, sw.top
 
 

@@ -73,7 +73,7 @@ class Plan:
         return "\n".join(lines)
 
 
-def make_plan(scene: Scene, *, route: str | None = None) -> Plan:
+def make_plan(scene: Scene, *, route: str | None = None, walls=None) -> Plan:
     """Resolve a scene into a plan.
 
     Parameters
@@ -82,6 +82,9 @@ def make_plan(scene: Scene, *, route: str | None = None) -> Plan:
     route : {"mobility", "resistance"} or None
         Override the automatic choice (for tests and diagnostics). The mobility route solves
         with M directly and is only available without lubrication.
+    walls : SlitWalls or None
+        The scene's patch walls when already built (a `Model` passes its own); None: built from
+        the scene's ``[walls]`` (`wallsd.model.build.build_walls`).
     """
     num = scene.numerics
     sym = num.symmetry
@@ -122,9 +125,11 @@ def make_plan(scene: Scene, *, route: str | None = None) -> Plan:
         dropped.append("walls")
     else:
         w = scene.walls
-        from ..walls.slit import walls_for_scene
+        if walls is None:
+            from .build import build_walls
 
-        sw = walls_for_scene(w)
+            walls = build_walls(w)
+        sw = walls
         npatch = sw.n_patches
         mode = f"set force (shear stress {w.shear_stress:g})" if w.set_force else "set velocity"
         if sym == "monolayer" and sw.mirror_map is not None:

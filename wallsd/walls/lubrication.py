@@ -45,6 +45,7 @@ from .._kernels.lubrication import _row_blocks
 from .._kernels.mobility import _basis
 from ..hydro.blake import one_wall_self_mobility_unit
 from ..dofs import DofMap
+from ..geometry import SlitCell
 from ..errors import OverlapError
 from ..hydro.spherewall import APPROXIMATE as _APPROXIMATE
 from ..hydro.spherewall import FUNCTION_NAMES
@@ -209,13 +210,12 @@ def blend(eps, cutoff: float):
     return t * t * (3.0 - 2.0 * t)
 
 
-def near_wall_items(scene, cutoff: float):
+def near_wall_items(positions, radii, height: float, cutoff: float):
     """(sphere index, wall 0 bottom / 1 top, scaled gap) of every sphere within ``cutoff``
-    (scaled gap) of a wall. Raises OverlapError for a sphere touching or crossing a wall."""
-    x = scene.spheres.positions
-    a = scene.spheres.radii
-    H = float(scene.walls.height)
-    gaps = np.stack([x[:, 1] - a, H - x[:, 1] - a], axis=1) / a[:, None]
+    (scaled gap, gap/a) of a wall of the slit of ``height``. Raises OverlapError for a sphere
+    touching or crossing a wall."""
+    a = np.asarray(radii, float)
+    gaps = SlitCell(float(height)).wall_gaps(positions, a) / a[:, None]
     if (gaps <= 0).any():
         i, w = np.unravel_index(np.argmin(gaps), gaps.shape)
         raise OverlapError(
@@ -227,9 +227,11 @@ def near_wall_items(scene, cutoff: float):
     return ii, ww, gaps[ii, ww]
 
 
-def wall_correction(scene, dofs: DofMap, M: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
-    """Dense (n, n) particle-wall corrections of a scene between walls, laid out by ``dofs``:
-    for each sphere within the cutoff of a wall, in its diagonal block,
+def wall_correction(positions, radii, height: float, cutoff: float, dofs: DofMap, M: np.ndarray,
+                    out: np.ndarray | None = None) -> np.ndarray:
+    """Dense (n, n) particle-wall corrections of spheres (``positions`` (N, 3), ``radii`` (N,)
+    [length]) between the walls y = 0 and y = ``height``, laid out by ``dofs``: for each sphere
+    within ``cutoff`` (scaled wall gap) of a wall, in its diagonal block,
 
         R_target - (M_ii)^-1 + w(eps) [ (M_ii)^-1 - R_target,Blake ]
 
@@ -240,13 +242,13 @@ def wall_correction(scene, dofs: DofMap, M: np.ndarray, out: np.ndarray | None =
     correction is block diagonal: no dense temporary)."""
     n = dofs.size
     R = np.zeros((n, n)) if out is None else out
-    ii, ww, eps = near_wall_items(scene, float(scene.lubrication.wall_cutoff))
+    cutoff = float(cutoff)
+    ii, ww, eps = near_wall_items(positions, radii, height, cutoff)
     if len(ii) == 0:
         return R
-    a = scene.spheres.radii
+    a = np.asarray(radii, float)
     sel = np.asarray(dofs.local)
     m = dofs.per_sphere
-    cutoff = float(scene.lubrication.wall_cutoff)
     # one vectorised evaluation for every (sphere, wall) item, then the per-sphere superposition
     f, ff = _plane_and_far_scalars(eps)
     spheres, inv = np.unique(ii, return_inverse=True)

@@ -25,7 +25,7 @@ from __future__ import annotations
 import os
 from pathlib import Path
 from dataclasses import dataclass
-from functools import cached_property, lru_cache
+from functools import cached_property
 
 import numpy as np
 import scipy.linalg as sla
@@ -434,41 +434,3 @@ def wall_corrected_mobility(positions: np.ndarray, radii: np.ndarray, dofs: DofM
             "refine the patches, widen the near region or raise [walls] images"
         ) from None
     return Meff
-
-
-@lru_cache(maxsize=8)
-def _walls_for(height, period, half_width, patch_size, patch_growth, images) -> SlitWalls:
-    return graded_walls(height, period, half_width, patch_size, patch_growth, images=images)
-
-
-_FROM_FILES: dict = {}
-
-
-#: Largest number of patches (both walls) a scene may ask for: the patch system is dense.
-MAX_PATCHES = 8000
-
-
-def walls_for_scene(walls_cfg) -> SlitWalls:
-    """The patch walls a scene's ``[walls]`` table describes (cached: the patch system is
-    factored once per distinct table; mesh files are keyed on path and modification time)."""
-    w = walls_cfg
-    if w.meshes is not None:
-        import os
-
-        key = tuple((os.path.abspath(p), os.path.getmtime(p)) for p in (w.bottom_mesh, w.top_mesh))
-        key += (float(w.height), float(w.period), int(w.images))
-        if key not in _FROM_FILES:
-            if len(_FROM_FILES) > 8:
-                _FROM_FILES.clear()
-            _FROM_FILES[key] = SlitWalls(SlitCell(float(w.height), float(w.period)), w.meshes[0], w.meshes[1],
-                                         int(w.images))
-        return _FROM_FILES[key]
-    sw = _walls_for(float(w.height), float(w.period), float(w.near_half_width), float(w.patch_size),
-                    float(w.patch_growth), int(w.images))
-    if sw.n_patches > MAX_PATCHES:
-        from ..errors import SceneError
-
-        raise SceneError(f"[walls]: the patch mesh has {sw.n_patches} patches (dense patch system of "
-                         f"{(3 * sw.n_patches) ** 2 * 8 / 2**30:.1f} GiB); at most {MAX_PATCHES}: raise patch_size "
-                         "or patch_growth, or reduce half_width")
-    return sw

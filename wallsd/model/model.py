@@ -1,0 +1,435 @@
+"""The model: a scene translated once into everything a solve needs, and the solve itself.
+
+``Model.from_scene(scene)`` builds the cell, the walls (their patch systems are factored on the
+first solve and kept), the unknowns' layout and the plan, and keeps the lubrication and
+force-law parameters, the far-field cache (multiple time stepping) and its timers. Then
+``model.solve(positions, driving) -> Solution`` solves one configuration; nothing downstream
+re-derives the walls or the plan from configuration. ``model.state_dict()`` /
+``load_state_dict()`` carry what a checkpoint needs (the far-field reference configuration).
+
+Notation (documented once, used in this module): ``V`` is the velocity-like vector
+(U - U_inf, Omega - Omega_inf, -E_inf) and ``P`` the force-like vector (F, L, S) exerted *on
+the fluid* by each sphere, both laid out by `wallsd.dofs.DofMap`; ``V = M P`` and
+``P = R V``. Known: P on the translation/rotation entries of free spheres (their external force
+and torque), V on those of fixed spheres (prescribed motion) and V on every strain entry (the
+spheres are rigid: their strain is 0, so V_E = -E_inf). The solve partitions the symmetric
+positive definite ``A`` (M on the mobility route, R on the resistance route) into the known and
+unknown sets and factors one principal block by Cholesky (`wallsd.hydro.linalg`).
+
+Public sign conventions (see docs/physics.md):
+
+* ``forces``, ``torques``: the force and torque exerted by each sphere on the fluid. For a free
+  sphere this is its external (applied + interparticle) force; for a fixed sphere it is the
+  total non-hydrodynamic force that imposes its motion (= minus the hydrodynamic drag; the
+  holder's part is this less the interparticle and wall repulsion on the sphere).
+* Between walls the ambient flow is the Couette flow of the walls, so a fixed sphere's known V
+  is ``(U - u_c(x_c), Omega - Omega_c, -E_c)``: a sphere held at rest next to the bottom wall in
+  shear has ``V_U = -gamma y_c e_x``, one moving with the top wall ``V_U = (U_top - u_c(y_c))``.
+* ``stresslets``: the particle stresslet in Batchelor's (1970) sense, whose sum over spheres
+  per volume is the particle contribution to the bulk stress; a sphere in pure strain E has
+  ``S = (20/3) pi mu a^3 E``. It equals minus the stresslet the sphere exerts on the fluid.
+"""
+
+from __future__ import annotations
+
+import time as _time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..dofs import components_to_tensor, tensor_to_components
+from ..errors import SceneError, SolverError
+from ..forces import repulsion_forces, wall_repulsion_forces
+from ..geometry import SlitCell
+from ..hydro.lubrication import lubrication_correction
+from ..hydro.linalg import partitioned_solve, spd_inverse
+from ..hydro.mobility import mobility_matrix
+from ..scene import Scene
+from ..walls.lubrication import wall_correction
+from ..walls.slit import SlitWalls, patch_forces, wall_corrected_mobility
+from .build import MAX_PATCHES, build_walls
+from .plan import Plan, make_plan
+
+__all__ = ["Model", "Solution", "Driving", "FarFieldCache", "Timings", "build_walls", "MAX_PATCHES",
+           "wall_forces_reciprocal"]
+
+
+@dataclass(frozen=True, eq=False)
+class Solution:
+    """Result of one configuration solve.
+
+    Attributes
+    ----------
+    velocities : (N, 3) float [velocity], absolute sphere velocities
+    angular_velocities : (N, 3) float [1/time], absolute rotations
+    stresslets : (N, 3, 3) float [force length] or None (FT level); Batchelor's particle stresslet
+    forces : (N, 3) float [force], exerted by each sphere on the fluid
+    torques : (N, 3) float [force length], exerted by each sphere on the fluid
+    plan : Plan
+    diagnostics : dict, ``residual`` (relative), ``rcond`` (LAPACK reciprocal condition estimate
+        of the factored block), ``factored_size``
+    wall_forces : (2, 3) float [force] or None; between walls: the excess force per period that the
+        spheres add to the bottom (row 0) and top (row 1) wall (exerted by the wall on the fluid;
+        x and z by the reciprocal theorem, the normal component NaN)
+    wall_velocities : (2, 3) float [velocity] or None; bottom, top
+    couette_shear_stress : (3,) float [force/length^2] or None; mu (U_top - U_bottom)/H, the
+        particle-free shear stress the top wall exerts on the fluid
+    positions : (N, 3) float [length] or None, the configuration solved
+    """
+
+    velocities: np.ndarray
+    angular_velocities: np.ndarray
+    stresslets: np.ndarray | None
+    forces: np.ndarray
+    torques: np.ndarray
+    plan: Plan
+    diagnostics: dict = field(default_factory=dict)
+    wall_forces: np.ndarray | None = None
+    wall_velocities: np.ndarray | None = None
+    couette_shear_stress: np.ndarray | None = None
+    positions: np.ndarray | None = None
+
+
+@dataclass(frozen=True)
+class Driving:
+    """How the walls are driven for one solve: set velocity (``top_velocity``, ``bottom_velocity``,
+    (3,) [velocity], y components 0) or set force (``shear_stress`` [force/length^2] on the top
+    wall along x; then ``top_velocity`` is solved for). The scene's ``[walls]`` gives the default;
+    a protocol (start-up, reversal, oscillation) passes its own per solve."""
+
+    top_velocity: tuple = (0.0, 0.0, 0.0)
+    bottom_velocity: tuple = (0.0, 0.0, 0.0)
+    shear_stress: float | None = None
+
+    @classmethod
+    def from_walls(cls, w) -> "Driving":
+        return cls(tuple(map(float, w.top_velocity)), tuple(map(float, w.bottom_velocity)),
+                   None if not w.set_force else float(w.shear_stress))
+
+    @property
+    def set_force(self) -> bool:
+        return self.shear_stress is not None
+
+
+class Timings(dict):
+    """Wall-clock seconds per phase of the solves of one model: far_field (M-infinity or the
+    wall-corrected mobility), inverse (M^-1), lubrication (two-sphere), wall_lubrication, solve
+    (partitioned Cholesky). ``with timings("far_field"): ...`` adds to a phase."""
+
+    def __call__(self, key: str):
+        return _Timed(self, key)
+
+
+class _Timed:
+    def __init__(self, store, key):
+        self.store, self.key = store, key
+
+    def __enter__(self):
+        self.t0 = _time.perf_counter()
+
+    def __exit__(self, *exc):
+        self.store[self.key] = self.store.get(self.key, 0.0) + _time.perf_counter() - self.t0
+
+
+class FarFieldCache:
+    """Multiple time stepping: reuse the far-field grand mobility between nearby configurations.
+
+    The far-field matrix (M-infinity, or between walls the wall-corrected mobility) and its
+    inverse are rebuilt only when some sphere has moved more than ``refresh`` [length] relative
+    to the mean displacement of all spheres since the last build (a common translation along the
+    walls changes the far field only through the patch discretisation, which is uniform in x).
+    ``refresh = 0`` rebuilds at every call. Lubrication and forces are never cached.
+
+    Attributes
+    ----------
+    builds : int, number of far-field builds; calls : int, number of requests
+    reference : (N, 3) or None, the configuration of the last build
+    """
+
+    def __init__(self, refresh: float = 0.0, period: float | None = None):
+        self.refresh = float(refresh)
+        self.cell = SlitCell(1.0, period)  # only its minimum image in x is used
+        self.builds = 0
+        self.calls = 0
+        self.reference = None
+        self._M = None
+        self._Minv = None
+
+    def stale(self, positions) -> bool:
+        if self.reference is None or self.refresh <= 0 or self.reference.shape != np.shape(positions):
+            return True
+        d = self.cell.minimum_image(np.asarray(positions) - self.reference)
+        d -= d.mean(axis=0)
+        return float(np.sqrt((d * d).sum(axis=1)).max()) > self.refresh
+
+    def matrix(self, positions, build) -> np.ndarray:
+        """The far-field matrix, from ``build(positions)`` when stale, else the cached one."""
+        self.calls += 1
+        if self.stale(positions):
+            self._M = build(positions)
+            self._Minv = None
+            self.reference = np.array(positions, dtype=float)
+            self.builds += 1
+        return self._M
+
+    def inverse(self, invert) -> np.ndarray:
+        """Its inverse ``invert(M)``, computed once per build (call `matrix` first)."""
+        if self._Minv is None:
+            self._Minv = invert(self._M)
+        return self._Minv
+
+
+def wall_forces_reciprocal(height: float, positions, F, L, S) -> np.ndarray:
+    """Excess force per period that the spheres add to each wall, (2, 3) [bottom, top], by the
+    reciprocal theorem with the particle-free Couette flows as auxiliary fields:
+
+        top:    sum_a [ -(y_a/H) F_a,c - L_a . (e_y x e_c)/(2H) + S_a[c, y]/H ]
+        bottom: sum_a [ -(1 - y_a/H) F_a,c + L_a . (e_y x e_c)/(2H) - S_a[c, y]/H ]
+
+    for c = x, z (F, L exerted on the fluid, S Batchelor's stresslet; the force is the one each
+    wall exerts on the fluid, i.e. the force needed to move it). For force- and torque-free
+    spheres the top force is sum S_xy / H. The test fields are linear in y, so this holds for held
+    spheres (fixed, with prescribed motion) as well; top + bottom = -sum F. The wall-normal
+    component is not defined this way (the walls do not move normally) and is NaN.
+    """
+    H = float(height)
+    y = np.asarray(positions)[:, 1]
+    out = np.full((2, 3), np.nan)
+    ey = np.array([0.0, 1.0, 0.0])
+    for c in (0, 2):
+        ec = np.zeros(3)
+        ec[c] = 1.0
+        lev = np.cross(ey, ec)
+        tors = (L @ lev) / (2 * H)
+        sxy = (S[:, c, 1] / H) if S is not None else 0.0
+        out[1, c] = np.sum(-(y / H) * F[:, c] - tors + sxy)
+        out[0, c] = np.sum(-(1 - y / H) * F[:, c] + tors - sxy)
+    return out
+
+
+class Model:
+    """A scene's hydrodynamic model, built once; ``solve(positions)`` per configuration.
+
+    Attributes
+    ----------
+    scene : Scene, what it was built from (input; never modified)
+    plan : Plan, the terms built, the unknowns' layout (``plan.dofs``) and the route
+    cell : SlitCell or None (unbounded)
+    walls : SlitWalls or None, the patch walls (their factored systems are kept here)
+    radii : (N,) float [length]; fixed : (N,) bool, spheres with prescribed motion
+    slab : float or None [length], the suspension slab thickness W between walls
+    far : FarFieldCache; timings : Timings
+    """
+
+    def __init__(self, scene: Scene, *, route: str | None = None, walls: SlitWalls | None = None):
+        self.scene = scene
+        w = scene.walls
+        self.cell = None if w is None else SlitCell(float(w.height), float(w.period))
+        self.walls = walls if walls is not None or w is None else build_walls(w)
+        self.plan = make_plan(scene, route=route, walls=self.walls)
+        self.dofs = self.plan.dofs
+        s = scene.spheres
+        self.radii = np.array(s.radii, dtype=float)
+        self.fixed = np.array(s.fixed, dtype=bool)
+        self.slab = None if w is None else (float(w.slab) if w.slab is not None else 2.0 * float(self.radii.max()))
+        self.driving = None if w is None else Driving.from_walls(w)
+        self.far = FarFieldCache(scene.numerics.far_field_refresh, self.period)
+        self.timings = Timings()
+
+    @classmethod
+    def from_scene(cls, scene: Scene, *, route: str | None = None) -> "Model":
+        return cls(scene, route=route)
+
+    @property
+    def period(self) -> float | None:
+        return None if self.cell is None else float(self.cell.period)
+
+    @property
+    def n_spheres(self) -> int:
+        return len(self.radii)
+
+    # -- checkpoint --------------------------------------------------------------------------
+    def state_dict(self) -> dict:
+        """What a checkpoint needs for an exact resume: the far-field reference configuration
+        (with multiple time stepping; None otherwise)."""
+        ref = self.far.reference if self.far.refresh > 0 else None
+        return {"far_ref": None if ref is None else np.array(ref)}
+
+    def load_state_dict(self, d: dict) -> None:
+        """Restore `state_dict` (rebuilds the cached far field where the earlier run built it)."""
+        ref = d.get("far_ref")
+        if ref is not None:
+            self._far_matrix(np.asarray(ref, float))
+
+    # -- matrices ----------------------------------------------------------------------------
+    def far_field_matrix(self, positions) -> np.ndarray:
+        """The far-field grand mobility (never cached): M-infinity, or between walls the
+        wall-corrected mobility of `wallsd.walls.slit` (patches and neutrality eliminated)."""
+        if self.walls is None:
+            return mobility_matrix(positions, self.radii, self.dofs)
+        return wall_corrected_mobility(positions, self.radii, self.dofs, self.walls)
+
+    def _far_matrix(self, positions):
+        def build(x):
+            with self.timings("far_field"):
+                return self.far_field_matrix(x)
+
+        return self.far.matrix(positions, build)
+
+    def resistance_matrix(self, positions) -> np.ndarray:
+        """``R = (M-infinity)^-1 (+ sum over close pairs of R2B - R2B_inf when lubrication is on,
+        + the particle-wall corrections between walls)``, laid out by the plan's DofMap; (n, n)
+        symmetric. The far-field part comes from the model's cache (multiple time stepping)."""
+        M = self._far_matrix(positions)
+
+        def invert(A):
+            with self.timings("inverse"):
+                return spd_inverse(A, "the far-field grand mobility")
+
+        R = self.far.inverse(invert).copy()
+        lub = self.scene.lubrication
+        if lub is not None:
+            with self.timings("lubrication"):
+                lubrication_correction(positions, self.radii, self.dofs, lub.cutoff, self.period, out=R)
+            if self.walls is not None and lub.walls:
+                with self.timings("wall_lubrication"):
+                    wall_correction(positions, self.radii, self.cell.height, float(lub.wall_cutoff), self.dofs, M,
+                                    out=R)
+        return R
+
+    # -- forces and flow ---------------------------------------------------------------------
+    def external_forces(self, positions) -> np.ndarray:
+        """Applied plus interparticle forces on each sphere (and the walls' repulsion when
+        ``[interparticle] walls``), (N, 3) [force]."""
+        f = np.array(self.scene.spheres.forces)
+        ip = self.scene.interparticle
+        if ip is not None:
+            f = f + repulsion_forces(positions, self.radii, ip.F0, ip.tau, self.period)
+            if self.cell is not None and ip.walls:
+                f = f + wall_repulsion_forces(positions, self.radii, float(self.cell.height), ip.F0, ip.tau)[0]
+        return f
+
+    def ambient(self, positions, U_top=None, U_bot=None):
+        """Ambient velocity at the centres (N, 3), rotation (3,) and strain (3, 3): the imposed
+        flow, or between walls the Couette flow of the wall velocities u_c = U_b + (U_t - U_b) y/H."""
+        x = np.asarray(positions)
+        if self.cell is None:
+            f = self.scene.flow
+            return f.velocity(x), f.rotation, f.strain
+        H = float(self.cell.height)
+        dU = (np.asarray(U_top, float) - np.asarray(U_bot, float)) / H
+        G = np.outer(dU, [0.0, 1.0, 0.0])  # G_ij = dU_i/dy delta_jy
+        u = np.asarray(U_bot, float)[None, :] + x @ G.T
+        rot = 0.5 * np.cross([0.0, 1.0, 0.0], dU)
+        return u, rot, 0.5 * (G + G.T)
+
+    # -- the solve ---------------------------------------------------------------------------
+    def _core(self, positions, A: np.ndarray, ambient):
+        """The partitioned solve of one configuration with matrix A (M on the mobility route, R
+        on the resistance route) in the ambient flow (u (N,3), Omega (3,), E (3,3))."""
+        dofs = self.dofs
+        s = self.scene.spheres
+        n = self.n_spheres
+        u_inf, rot, strain = ambient
+        om_inf = np.broadcast_to(rot, (n, 3))
+        e_inf = np.broadcast_to(tensor_to_components(strain), (n, 5))
+        f_ext = self.external_forces(positions)
+        free = ~self.fixed
+        V = dofs.pack(
+            np.where(free[:, None], 0.0, s.velocities - u_inf),
+            np.where(free[:, None], 0.0, s.angular_velocities - om_inf),
+            -e_inf if dofs.has_stresslets else None,
+        )
+        P = dofs.pack(np.where(free[:, None], f_ext, 0.0), np.where(free[:, None], s.torques, 0.0), None)
+        ft = dofs.mask([0, 1, 2, 3, 4, 5])
+        free_g = np.repeat(free, dofs.per_sphere)
+        known_V = ~(ft & free_g)  # V known on fixed FT entries and on all strain entries
+        with self.timings("solve"):
+            if self.plan.route == "mobility":
+                P, V, diag = partitioned_solve(A, ~known_V, P, V, "the grand mobility block")
+            else:
+                V, P, diag = partitioned_solve(A, known_V, V, P, "the grand resistance block")
+        dU, dOm, _ = dofs.unpack(V)
+        F, L, Sc = dofs.unpack(P)
+        U = dU + u_inf
+        Om = dOm + om_inf
+        U[self.fixed] = s.velocities[self.fixed]
+        Om[self.fixed] = s.angular_velocities[self.fixed]
+        stress = -components_to_tensor(Sc) if dofs.has_stresslets else None
+        return U, Om, stress, F, L, diag
+
+    def solve(self, positions=None, driving: Driving | None = None) -> Solution:
+        """Solve the Stokes problem of one configuration.
+
+        Free spheres carry their external force and torque (applied, plus interparticle forces
+        when ``[interparticle]`` is on) and move; fixed spheres move as prescribed and their
+        forces and torques are outputs. All spheres are rigid in the ambient flow: the imposed
+        linear flow, or between walls the Couette flow of the walls. All free: the mobility
+        problem; all fixed: the resistance problem; otherwise mixed.
+
+        Between walls, set velocity: the wall velocities are given; set force: the top wall's
+        x-velocity U solves ``sigma L W = mu (U - U_b)/H L W + dF_top,x(U)`` (exactly, by
+        linearity: two solves combined; the known V of fixed spheres, U - u_c(x_c; U_top), is
+        affine in U_top too, so this stays exact with prescribed motion, whose velocities are
+        absolute and do not follow the solved wall speed). ``Solution.wall_forces`` holds the
+        excess force per period that the spheres add to each wall (`wall_forces_reciprocal`).
+
+        Parameters
+        ----------
+        positions : (N, 3) float [length] or None (the scene's)
+        driving : Driving or None (the scene's ``[walls]``); between walls only
+
+        Returns
+        -------
+        Solution (sign conventions in this module's docstring)
+        """
+        x = np.array(self.scene.spheres.positions if positions is None else positions, dtype=float)
+        if self.plan.route == "mobility":
+            A = self._far_matrix(x)
+        else:
+            A = self.resistance_matrix(x)
+        if self.cell is None:
+            U, Om, S, F, L, diag = self._core(x, A, self.ambient(x))
+            return Solution(U, Om, S, F, L, self.plan, diag, positions=x)
+        drv = self.driving if driving is None else driving
+        Ub = np.array(drv.bottom_velocity, float)
+        H = float(self.cell.height)
+
+        def at(Ut):
+            U, Om, S, F, L, diag = self._core(x, A, self.ambient(x, Ut, Ub))
+            return [U, Om, S, F, L, wall_forces_reciprocal(H, x, F, L, S)], diag
+
+        if not drv.set_force:
+            Ut = np.array(drv.top_velocity, float)
+            (U, Om, S, F, L, WF), diag = at(Ut)
+        else:
+            area = float(self.cell.period) * self.slab
+            base = np.zeros(3)
+            r0, diag = at(base)
+            unit = base.copy()
+            unit[0] = 1.0
+            r1, _ = at(unit)
+            total0 = (0.0 - Ub[0]) / H * area + r0[5][1, 0]
+            total1 = (1.0 - Ub[0]) / H * area + r1[5][1, 0]
+            if not total1 != total0:
+                raise SolverError("set force: the top-wall force does not depend on its velocity; cannot drive by force")
+            u_star = (drv.shear_stress * area - total0) / (total1 - total0)
+            comb = [None if a is None else a + u_star * (b - a) for a, b in zip(r0, r1)]
+            U, Om, S, F, L, WF = comb
+            Ut = base + u_star * (unit - base)
+        return Solution(U, Om, S, F, L, self.plan, diag, wall_forces=WF, wall_velocities=np.vstack([Ub, Ut]),
+                        couette_shear_stress=(Ut - Ub) / H, positions=x)
+
+    # -- wall diagnostics --------------------------------------------------------------------
+    def wall_patch_forces(self, solution: Solution) -> np.ndarray:
+        """Deviation forces (P, 3) [force] each wall patch exerts on the fluid (bottom patches
+        first, then top), beyond the uniform particle-free Couette traction (one sphere-patch
+        coupling and a solve with the full, not mirror-halved, patch system)."""
+        if self.walls is None:
+            raise SceneError("wall_patch_forces: the scene has no [walls]")
+        from ..dofs import DofMap
+
+        d = DofMap(self.n_spheres, self.plan.level, "none")
+        S = -tensor_to_components(solution.stresslets) if solution.stresslets is not None else None
+        P = d.pack(solution.forces, solution.torques, S)
+        return patch_forces(solution.positions, self.radii, d, self.walls, P).reshape(-1, 3)
