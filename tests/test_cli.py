@@ -217,7 +217,7 @@ def test_killed_run_leaves_a_readable_file_and_resumes(tmp_path):
     p.wait()
     import wallsd
 
-    run = wallsd.open_run(h5)
+    run = wallsd.read_run(h5)
     n_before = run.n_frames
     assert 5 < n_before < 401
     assert np.all(np.isfinite(run.positions))

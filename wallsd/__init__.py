@@ -8,7 +8,7 @@ Public API (stable names):
 * `grand_mobility`, `grand_resistance` -> `GrandMatrix` -- the matrices with their labels
 * `make_plan` -> `Plan` -- which terms a scene needs, unknowns, estimated cost
 * `Simulation` -- time integration with writers
-* `open_run` -- read an HDF5 run file (frames, per-frame rheology, provenance, the scene)
+* `read_run` -- read an HDF5 run file (frames, per-frame rheology, provenance, the scene)
 * `wallsd.experiments` -- Couette-cell experiments; `wallsd.analysis` -- rheology, profiles,
   clusters, block averages
 * errors: `WallsdError`, `SceneError`, `OverlapError`, `MeshError`, `SolverError`
@@ -54,7 +54,7 @@ __all__ = [
     "load_scene",
     "make_plan",
     "solve",
-    "open_run",
+    "read_run",
     "Simulation",
     "__version__",
 ]
@@ -69,8 +69,8 @@ def __getattr__(name):  # lazy: the simulation pulls in h5py
         from .experiments.couette import default_scene
 
         return default_scene
-    if name == "open_run":
-        from .io.vtk import read_run
+    if name == "read_run":
+        from .io.runfile import read_run
 
         return read_run
     raise AttributeError(f"module 'wallsd' has no attribute {name!r}")

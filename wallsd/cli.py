@@ -135,21 +135,15 @@ def _cmd_run(args) -> int:
 
 def _print_viscosity(path) -> None:
     """The run's mean relative viscosity (wall route) with its block-averaged error bar."""
-    import h5py
-    import numpy as np
+    from .io.runfile import series_averages
 
-    from .analysis.observables import block_average
-
-    with h5py.File(path, "r", locking=False) as f:
-        g = f["frames"]
-        if "eta_wall" not in g or g["eta_wall"].shape[0] < 2:
-            return
-        eta = np.array(g["eta_wall"])
-        t = np.array(g["time"])
-    b = block_average(eta)
+    av = series_averages(path, ("eta_wall",))
+    b = av["eta_wall"]
+    if b is None:
+        return
     note = "" if b.converged else " (error bar not converged: run longer)"
-    print(f"mean relative viscosity eta_r = {b.mean:.4f} +- {b.stderr:.2g} (wall force, {len(eta)} frames, "
-          f"t = {t[0]:.4g} .. {t[-1]:.4g}){note}")
+    print(f"mean relative viscosity eta_r = {b.mean:.4f} +- {b.stderr:.2g} (wall force, {av['frames_used']} frames, "
+          f"t = {av['t_first']:.4g} .. {av['t_last']:.4g}){note}")
 
 
 def _cmd_plan(args) -> int:
@@ -309,37 +303,30 @@ def _cmd_vtk(args) -> int:
 
 
 def _cmd_report(args) -> int:
-    import numpy as np
+    from .io.hdf5 import OBSERVABLES
+    from .io.runfile import series_averages
 
-    from .io.hdf5 import OBSERVABLES, _open_run_file
-    from .analysis.observables import block_average
-
-    with _open_run_file(args.run) as f:
-        g = f["frames"]
-        t = np.array(g["time"])
-        keep = t >= args.skip
-        if not keep.any():
-            print(f"{args.run}: no frames at t >= {args.skip:g}" + (f" (the run ends at t = {t[-1]:.4g})" if len(t) else ""))
-            return 0
-        used = t[keep]
-        skipped = f" ({len(t) - len(used)} earlier frames skipped)" if len(used) < len(t) else ""
-        print(f"{args.run}: {len(used)} frames, t = {used[0]:.4g} .. {used[-1]:.4g}{skipped}")
-        print("(error bars: standard error of block means; 'blocks' = how many blocks, each longer than the "
-              "series' correlation time)")
-        names = [n for n in OBSERVABLES if n in g]
-        if not names:
-            print("no rheology in this file (a scene without walls)")
-            return 0
-        print(f"{'quantity':<14} {'mean':>12} {'std. error':>12} {'blocks':>7}")
-        for n in names:
-            v = np.array(g[n])[keep]
-            v = v[np.isfinite(v)]
-            if len(v) < 2:
-                print(f"{n:<14} {'n/a':>12}")
-                continue
-            b = block_average(v)
-            flag = "" if b.converged else "  (not converged: run longer)"
-            print(f"{n:<14} {b.mean:>12.6g} {b.stderr:>12.3g} {b.n_blocks:>7d}{flag}")
+    av = series_averages(args.run, OBSERVABLES, args.skip)
+    if not av["frames_used"]:
+        end = f" (the run ends at t = {av['t_end']:.4g})" if av["frames"] else ""
+        print(f"{args.run}: no frames at t >= {args.skip:g}{end}")
+        return 0
+    n_skip = av["frames"] - av["frames_used"]
+    skipped = f" ({n_skip} earlier frames skipped)" if n_skip else ""
+    print(f"{args.run}: {av['frames_used']} frames, t = {av['t_first']:.4g} .. {av['t_last']:.4g}{skipped}")
+    print("(error bars: standard error of block means; 'blocks' = how many blocks, each longer than the "
+          "series' correlation time)")
+    if not av["present"]:
+        print("no rheology in this file (a scene without walls)")
+        return 0
+    print(f"{'quantity':<14} {'mean':>12} {'std. error':>12} {'blocks':>7}")
+    for n in av["present"]:
+        b = av[n]
+        if b is None:
+            print(f"{n:<14} {'n/a':>12}")
+            continue
+        flag = "" if b.converged else "  (not converged: run longer)"
+        print(f"{n:<14} {b.mean:>12.6g} {b.stderr:>12.3g} {b.n_blocks:>7d}{flag}")
     if args.plots:
         _report_plots(args.run, args.plots, args.skip)
     return 0
@@ -348,7 +335,7 @@ def _cmd_report(args) -> int:
 def _report_plots(run_path, out_dir, skip) -> None:
     import numpy as np
 
-    from .io.vtk import read_run
+    from .io.runfile import read_run
     from .analysis.observables import concentration_profile, pair_correlation, velocity_profile
     from .render import plot_profile, plot_trace
 

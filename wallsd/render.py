@@ -25,7 +25,8 @@ from pathlib import Path
 import numpy as np
 
 from .errors import SceneError, WallsdError
-from .io.vtk import _frame_indices, frames_to_write, import_pyvista, read_run, sphere_glyphs
+from .io.runfile import read_run
+from .io.vtk import _frame_indices, frames_to_write, import_pyvista, sphere_glyphs
 
 __all__ = ["render_frames", "render_movie", "default_frames", "periodic_images", "offscreen_problem", "plot_trace", "plot_profile", "add_render_arguments",
            "cli_render", "main_render", "add_vtk_arguments", "cli_vtk", "main_vtk", "COLOR_BY"]

@@ -46,8 +46,6 @@ TOML layout (all tables except ``[spheres]`` optional)::
 
 from __future__ import annotations
 
-import difflib
-import math
 import tomllib
 from dataclasses import asdict, dataclass, field, fields, replace
 from pathlib import Path
@@ -55,6 +53,7 @@ from typing import Any
 
 import numpy as np
 
+from ._validate import array, check_keys, choice, number
 from .errors import OverlapError, SceneError
 
 __all__ = [
@@ -81,61 +80,6 @@ def _frozen(a: np.ndarray) -> np.ndarray:
     return a
 
 
-def _check_keys(table: dict, allowed, where: str) -> None:
-    if not isinstance(table, dict):
-        raise SceneError(f"{where}: expected a table (dict), got {type(table).__name__}")
-    for key in table:
-        if key not in allowed:
-            hint = difflib.get_close_matches(str(key), list(allowed), n=1, cutoff=0.5)
-            msg = f"{where} unknown key {key!r}"
-            msg += f"; did you mean {hint[0]!r}?" if hint else f"; allowed keys: {', '.join(sorted(allowed))}"
-            raise SceneError(msg)
-
-
-def _array(value, shape, where: str) -> np.ndarray:
-    """Convert ``value`` to a float array of ``shape`` (-1 = any), finite, or raise SceneError."""
-    try:
-        arr = np.array(value, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise SceneError(
-            f"{where}: expected numbers of shape {_shape_str(shape)}, got {value!r:.80} ({exc})"
-        ) from None
-    ok = arr.ndim == len(shape) and all(s == -1 or s == t for s, t in zip(shape, arr.shape))
-    if not ok:
-        raise SceneError(f"{where}: expected shape {_shape_str(shape)}, got {arr.shape}")
-    bad = ~np.isfinite(arr)
-    if bad.any():
-        idx = tuple(int(i) for i in np.argwhere(bad)[0])
-        raise SceneError(f"{where}: entry {idx} is {arr[idx]}; every value must be finite")
-    return arr
-
-
-def _shape_str(shape) -> str:
-    return "(" + ", ".join("N" if s == -1 else str(s) for s in shape) + ("," if len(shape) == 1 else "") + ")"
-
-
-def _number(value, where: str, *, positive=False, nonneg=False, integer=False) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise SceneError(f"{where}: expected a number, got {value!r}")
-    if integer and not float(value).is_integer():
-        raise SceneError(f"{where}: expected an integer, got {value!r}")
-    if not math.isfinite(value):
-        raise SceneError(f"{where}: expected a finite number, got {value!r}")
-    if positive and not value > 0:
-        raise SceneError(f"{where}: expected a positive number, got {value!r}")
-    if nonneg and value < 0:
-        raise SceneError(f"{where}: expected a number >= 0, got {value!r}")
-    return int(value) if integer else float(value)
-
-
-def _choice(value, options, where: str) -> str:
-    if value not in options:
-        hint = difflib.get_close_matches(str(value), list(options), n=1, cutoff=0.4)
-        msg = f"{where}: expected one of {', '.join(map(repr, options))}, got {value!r}"
-        if hint:
-            msg += f"; did you mean {hint[0]!r}?"
-        raise SceneError(msg)
-    return value
 
 
 def check_overlaps(positions: np.ndarray, radii: np.ndarray, *, what="spheres") -> None:
@@ -195,11 +139,11 @@ class Spheres:
     angular_velocities: np.ndarray = None
 
     def __post_init__(self):
-        pos = _array(self.positions, (-1, 3), "[spheres] positions")
+        pos = array(self.positions, (-1, 3), "[spheres] positions")
         n = len(pos)
         if n == 0:
             raise SceneError("[spheres] positions: the scene has no spheres; give at least one")
-        radii = _array(self.radii, (n,), "[spheres] radii")
+        radii = array(self.radii, (n,), "[spheres] radii")
         if (radii <= 0).any():
             i = int(np.argmin(radii))
             raise SceneError(f"[spheres] radii: sphere {i} has radius {radii[i]}; radii must be > 0")
@@ -207,7 +151,7 @@ class Spheres:
         object.__setattr__(self, "radii", _frozen(radii))
         for name in ("forces", "torques", "velocities", "angular_velocities"):
             val = getattr(self, name)
-            val = np.zeros((n, 3)) if val is None else _array(val, (n, 3), f"[spheres] {name}")
+            val = np.zeros((n, 3)) if val is None else array(val, (n, 3), f"[spheres] {name}")
             object.__setattr__(self, name, _frozen(val))
         fixed = self.fixed
         if fixed is None:
@@ -259,7 +203,7 @@ class Flow:
     gradient: np.ndarray = None
 
     def __post_init__(self):
-        g = np.zeros((3, 3)) if self.gradient is None else _array(self.gradient, (3, 3), "[flow] gradient")
+        g = np.zeros((3, 3)) if self.gradient is None else array(self.gradient, (3, 3), "[flow] gradient")
         scale = max(np.abs(g).max(), 1e-300)
         if abs(np.trace(g)) > 1e-12 * scale:
             raise SceneError(
@@ -316,8 +260,8 @@ class Repulsion:
     walls: bool = True
 
     def __post_init__(self):
-        _number(self.F0, "[interparticle] F0", positive=True)
-        _number(self.tau, "[interparticle] tau", positive=True)
+        number(self.F0, "[interparticle] F0", positive=True)
+        number(self.tau, "[interparticle] tau", positive=True)
         if not isinstance(self.walls, bool):
             raise SceneError(f"[interparticle] walls: expected true or false, got {self.walls!r}")
 
@@ -341,10 +285,10 @@ class Lubrication:
     wall_cutoff: float = 2.0
 
     def __post_init__(self):
-        _number(self.cutoff, "[lubrication] cutoff", positive=True)
+        number(self.cutoff, "[lubrication] cutoff", positive=True)
         if not isinstance(self.walls, bool):
             raise SceneError(f"[lubrication] walls: expected true or false, got {self.walls!r}")
-        _number(self.wall_cutoff, "[lubrication] wall_cutoff", positive=True)
+        number(self.wall_cutoff, "[lubrication] wall_cutoff", positive=True)
 
 
 @dataclass(frozen=True)
@@ -376,10 +320,10 @@ class Numerics:
 
     def __post_init__(self):
         if self.preset is not None:
-            _choice(self.preset, tuple(PRESETS), "[numerics] preset")
-        _choice(self.level, ("FTS", "FT"), "[numerics] level")
-        _choice(self.symmetry, ("auto", "none", "monolayer"), "[numerics] symmetry")
-        _number(self.far_field_refresh, "[numerics] far_field_refresh", nonneg=True)
+            choice(self.preset, tuple(PRESETS), "[numerics] preset")
+        choice(self.level, ("FTS", "FT"), "[numerics] level")
+        choice(self.symmetry, ("auto", "none", "monolayer"), "[numerics] symmetry")
+        number(self.far_field_refresh, "[numerics] far_field_refresh", nonneg=True)
 
 
 @dataclass(frozen=True)
@@ -412,16 +356,16 @@ class Run:
     wall_tractions: bool = False
 
     def __post_init__(self):
-        _number(self.dt, "[run] dt", positive=True)
+        number(self.dt, "[run] dt", positive=True)
         if not isinstance(self.wall_tractions, bool):
             raise SceneError(f"[run] wall_tractions: expected true or false, got {self.wall_tractions!r}")
-        _choice(self.integrator, ("rk2", "euler"), "[run] integrator")
-        _number(self.tolerance, "[run] tolerance", positive=True)
+        choice(self.integrator, ("rk2", "euler"), "[run] integrator")
+        number(self.tolerance, "[run] tolerance", positive=True)
         if self.duration is not None:
-            _number(self.duration, "[run] duration", positive=True)
-        object.__setattr__(self, "steps", _number(self.steps, "[run] steps", nonneg=True, integer=True))
+            number(self.duration, "[run] duration", positive=True)
+        object.__setattr__(self, "steps", number(self.steps, "[run] steps", nonneg=True, integer=True))
         object.__setattr__(
-            self, "output_every", _number(self.output_every, "[run] output_every", positive=True, integer=True)
+            self, "output_every", number(self.output_every, "[run] output_every", positive=True, integer=True)
         )
         if not isinstance(self.output, str) or not self.output:
             raise SceneError(f"[run] output: expected a file name, got {self.output!r}")
@@ -465,8 +409,8 @@ class Walls:
     top_mesh: str | None = None
 
     def __post_init__(self):
-        _number(self.height, "[walls] height", positive=True)
-        _number(self.period, "[walls] period", positive=True)
+        number(self.height, "[walls] height", positive=True)
+        number(self.period, "[walls] period", positive=True)
         if (self.bottom_mesh is None) != (self.top_mesh is None):
             raise SceneError("[walls]: give both bottom_mesh and top_mesh, or neither")
         if self.bottom_mesh is not None:
@@ -486,27 +430,27 @@ class Walls:
                 mesh.rectangles()  # the wall hydrodynamics needs axis-aligned rectangles: fail at load
                 meshes.append(mesh)
             object.__setattr__(self, "_meshes", tuple(meshes))
-        _number(self.period, "[walls] period", positive=True)
+        number(self.period, "[walls] period", positive=True)
         if self.shear_stress is not None:
-            _number(self.shear_stress, "[walls] shear_stress")
+            number(self.shear_stress, "[walls] shear_stress")
             if self.top_velocity is not None:
                 raise SceneError("[walls]: give either top_velocity (set velocity) or shear_stress (set force), not both")
         for name in ("top_velocity", "bottom_velocity"):
             v = getattr(self, name)
-            v = np.zeros(3) if v is None else _array(v, (3,), f"[walls] {name}")
+            v = np.zeros(3) if v is None else array(v, (3,), f"[walls] {name}")
             if v[1] != 0:
                 raise SceneError(f"[walls] {name}: the y (wall-normal) component is {v[1]}; rigid walls "
                                  "move only in their plane (x, z)")
             object.__setattr__(self, name, _frozen(v))
         if self.slab is not None:
-            _number(self.slab, "[walls] slab", positive=True)
-        _number(self.patch_size, "[walls] patch_size", positive=True)
-        _number(self.patch_growth, "[walls] patch_growth", positive=True)
+            number(self.slab, "[walls] slab", positive=True)
+        number(self.patch_size, "[walls] patch_size", positive=True)
+        number(self.patch_growth, "[walls] patch_growth", positive=True)
         if self.patch_growth < 1:
             raise SceneError(f"[walls] patch_growth: expected >= 1, got {self.patch_growth}")
         if self.half_width is not None:
-            _number(self.half_width, "[walls] half_width", positive=True)
-        object.__setattr__(self, "images", _number(self.images, "[walls] images", nonneg=True, integer=True))
+            number(self.half_width, "[walls] half_width", positive=True)
+        object.__setattr__(self, "images", number(self.images, "[walls] images", nonneg=True, integer=True))
 
     @property
     def set_force(self) -> bool:
@@ -608,23 +552,23 @@ class Scene:
     @classmethod
     def from_dict(cls, d: dict[str, Any]) -> "Scene":
         """Build a scene from a nested dict with the TOML layout of this module's docstring."""
-        _check_keys(d, _TOP_KEYS, "scene:")
+        check_keys(d, _TOP_KEYS, "scene:")
         if "spheres" not in d:
             raise SceneError("scene: missing required table [spheres] (positions and radii)")
         spheres = _spheres_from(d["spheres"])
         flow = _flow_from(d.get("flow", {}))
         inter = None
         if "interparticle" in d:
-            _check_keys(d["interparticle"], ("kind", "F0", "tau", "walls"), "[interparticle]")
+            check_keys(d["interparticle"], ("kind", "F0", "tau", "walls"), "[interparticle]")
             t = dict(d["interparticle"])
             kind = t.pop("kind", "repulsion")
-            _choice(kind, ("repulsion", "none"), "[interparticle] kind")
+            choice(kind, ("repulsion", "none"), "[interparticle] kind")
             inter = None if kind == "none" else Repulsion(**t)
             if kind == "none" and t:
                 raise SceneError(f"[interparticle] kind = 'none' but parameters {sorted(t)} given; remove them")
         lub = None
         if "lubrication" in d:
-            _check_keys(d["lubrication"], ("enabled", "cutoff", "walls", "wall_cutoff"), "[lubrication]")
+            check_keys(d["lubrication"], ("enabled", "cutoff", "walls", "wall_cutoff"), "[lubrication]")
             t = dict(d["lubrication"])
             enabled = t.pop("enabled", True)
             if not isinstance(enabled, bool):
@@ -634,19 +578,19 @@ class Scene:
             lub = Lubrication(**t) if enabled else None
         walls = None
         if "walls" in d:
-            _check_keys(d["walls"], [f.name for f in fields(Walls)], "[walls]")
+            check_keys(d["walls"], [f.name for f in fields(Walls)], "[walls]")
             for req in ("height", "period"):
                 if req not in d["walls"]:
                     raise SceneError(f"[walls]: missing required key {req!r}")
             walls = Walls(**d["walls"])
         num = d.get("numerics", {})
-        _check_keys(num, [f.name for f in fields(Numerics)], "[numerics]")
+        check_keys(num, [f.name for f in fields(Numerics)], "[numerics]")
         if num.get("preset") is not None:
             d = _apply_preset(d, num["preset"])
             num = d["numerics"]
             walls = Walls(**d["walls"]) if walls is not None else None
         run = d.get("run", {})
-        _check_keys(run, [f.name for f in fields(Run)], "[run]")
+        check_keys(run, [f.name for f in fields(Run)], "[run]")
         name = d.get("name", "unnamed")
         if not isinstance(name, str):
             raise SceneError(f"scene: name must be a string, got {name!r}")
@@ -702,17 +646,17 @@ _SPHERE_KEYS = ("positions", "radii", "radius", "forces", "torques", "fixed", "v
 
 
 def _spheres_from(t: dict) -> Spheres:
-    _check_keys(t, _SPHERE_KEYS, "[spheres]")
+    check_keys(t, _SPHERE_KEYS, "[spheres]")
     if "positions" not in t:
         raise SceneError("[spheres]: missing required key 'positions' (a list of [x, y, z])")
     if isinstance(t["positions"], (list, tuple)) and len(t["positions"]) == 0:
         raise SceneError("[spheres] positions: the scene has no spheres; give at least one [x, y, z]")
-    pos = _array(t["positions"], (-1, 3), "[spheres] positions")
+    pos = array(t["positions"], (-1, 3), "[spheres] positions")
     n = len(pos)
     if "radii" in t and "radius" in t:
         raise SceneError("[spheres]: give either 'radii' (one per sphere) or 'radius' (all equal), not both")
     if "radius" in t:
-        radii = np.full(n, _number(t["radius"], "[spheres] radius", positive=True))
+        radii = np.full(n, number(t["radius"], "[spheres] radius", positive=True))
     elif "radii" in t:
         radii = t["radii"]
     else:
@@ -741,7 +685,7 @@ def _spheres_from(t: dict) -> Spheres:
 
 
 def _flow_from(t: dict) -> Flow:
-    _check_keys(t, ("shear_rate", "gradient", "strain", "vorticity"), "[flow]")
+    check_keys(t, ("shear_rate", "gradient", "strain", "vorticity"), "[flow]")
     styles = [k for k in ("shear_rate", "gradient") if k in t]
     if "strain" in t or "vorticity" in t:
         styles.append("strain/vorticity")
@@ -751,11 +695,11 @@ def _flow_from(t: dict) -> Flow:
             "describing the imposed flow"
         )
     if "shear_rate" in t:
-        return Flow.simple_shear(_number(t["shear_rate"], "[flow] shear_rate"))
+        return Flow.simple_shear(number(t["shear_rate"], "[flow] shear_rate"))
     if "gradient" in t:
-        return Flow(gradient=_array(t["gradient"], (3, 3), "[flow] gradient"))
-    e = _array(t.get("strain", np.zeros((3, 3))), (3, 3), "[flow] strain")
-    w = _array(t.get("vorticity", np.zeros(3)), (3,), "[flow] vorticity")
+        return Flow(gradient=array(t["gradient"], (3, 3), "[flow] gradient"))
+    e = array(t.get("strain", np.zeros((3, 3))), (3, 3), "[flow] strain")
+    w = array(t.get("vorticity", np.zeros(3)), (3,), "[flow] vorticity")
     if np.abs(e - e.T).max() > 1e-12 * max(np.abs(e).max(), 1e-300):
         raise SceneError("[flow] strain: the rate of strain must be symmetric")
     # G = E + W with W_ij = -(1/2) eps_ijk w_k
@@ -816,7 +760,7 @@ PRESET_CLAIMS = {
 
 def _apply_preset(d: dict, name: str) -> dict:
     """A copy of the scene dict with the preset's knobs filled in where the scene is silent."""
-    _choice(name, tuple(PRESETS), "[numerics] preset")
+    choice(name, tuple(PRESETS), "[numerics] preset")
     out = {k: (dict(v) if isinstance(v, dict) else v) for k, v in d.items()}
     for table, knobs in PRESETS[name].items():
         if table == "walls" and ("walls" not in out or out["walls"].get("bottom_mesh")):

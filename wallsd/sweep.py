@@ -561,33 +561,17 @@ def file_status(scene, path) -> tuple[str, Any, str]:
 
 
 def member_stats(path, skip: float = 0.0) -> dict:
-    """Block averages (`wallsd.analysis.observables.block_average`) of a run file's per-frame rheology over
-    the frames with t >= skip: {quantity: {mean, stderr, converged, samples} or None}, plus the
-    frame count and the time range used."""
-    import h5py
-    import numpy as np
+    """Block averages of a run file's per-frame rheology over the frames with t >= skip
+    (`wallsd.io.runfile.series_averages`): {quantity: {mean, stderr, converged, samples} or
+    None}, plus the frame count and the time range used."""
+    from .io.runfile import series_averages
 
-    from .analysis.observables import block_average
-
-    with h5py.File(path, "r", locking=False) as f:
-        g = f["frames"]
-        t = np.array(g["time"])
-        keep = t >= skip
-        out = {"frames": int(len(t)), "frames_used": int(keep.sum()),
-               "t_first": float(t[keep][0]) if keep.any() else None,
-               "t_last": float(t[keep][-1]) if keep.any() else None}
-        for q in QUANTITIES:
-            if q not in g:
-                out[q] = None
-                continue
-            v = np.array(g[q])[keep]
-            v = v[np.isfinite(v)]
-            if len(v) < 2:
-                out[q] = None
-                continue
-            b = block_average(v)
-            out[q] = {"mean": float(b.mean), "stderr": float(b.stderr), "converged": bool(b.converged),
-                      "samples": int(len(v))}
+    av = series_averages(path, QUANTITIES, skip)
+    out = {k: av[k] for k in ("frames", "frames_used", "t_first", "t_last")}
+    for q in QUANTITIES:
+        b = av[q]
+        out[q] = None if b is None else {"mean": float(b.mean), "stderr": float(b.stderr),
+                                         "converged": bool(b.converged), "samples": av["samples"][q]}
     return out
 
 

@@ -20,7 +20,7 @@ def test_patch_forces_in_frames_and_tractions_in_vtk(tmp_path):
     model = wallsd.Model(sc)
     sim = wallsd.Simulation(model, writers=[H5Writer(h5, model)])
     sim.run()
-    run = wallsd.open_run(h5)
+    run = wallsd.read_run(h5)
     assert run.forces.shape == (3, 2, 3) and np.allclose(run.forces[:, 0], [0.2, -0.5, 0.0])
     assert run.wall_patch_forces.shape[0] == 3
     # frame 0: the patch forces sum to the direct wall forces of the same configuration
