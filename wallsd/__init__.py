@@ -34,7 +34,7 @@ from .model.plan import Plan, make_plan
 from .model.solve import grand_mobility, grand_resistance, solve
 from .scene import Scene, load_scene
 
-__version__ = "0.1.0"
+from ._version import __version__  # noqa: E402
 
 __all__ = [
     "Driving",

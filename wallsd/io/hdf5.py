@@ -37,7 +37,7 @@ from pathlib import Path
 import h5py
 import numpy as np
 
-from .. import __version__
+from .._version import __version__
 
 
 #: Per-frame rheology written between walls (`wallsd.analysis.rheology.observables`); the last three

@@ -31,7 +31,7 @@ import numpy as np
 import scipy.linalg as sla
 
 from .._kernels.slit import assemble_patch_patch, assemble_sphere_patch, assemble_sphere_sphere
-from . import cache as diskcache
+from . import cache
 from ..dofs import DofMap
 from ..errors import MeshError
 from ..geometry import SlitCell
@@ -204,25 +204,25 @@ class SlitWalls:
     def _factored(self, kind: str, build, B: np.ndarray) -> PatchSystem:
         """The `PatchSystem` of the patch block ``build()`` with constraint rows B, its factors
         from the on-disk cache when possible (`wallsd.diskcache`)."""
-        d = diskcache.cache_dir()
+        d = cache.cache_dir()
         path = None if d is None else d / f"patch_{kind}_{self._cache_key(kind)}.npz"
         if path is not None and path.is_file():
             try:
                 with np.load(path) as z:
                     f = (str(z["method"]),) + tuple(z[k] for k in ("a", "piv") if k in z)
-                diskcache.touch(path)
+                cache.touch(path)
                 return PatchSystem(None, B, f)
             except Exception:
                 pass  # unreadable cache entry: rebuild and overwrite
         ps = PatchSystem(build(), B)
         f = ps.factors
-        if path is not None and f[1].nbytes <= min(CACHE_MAX_BYTES, diskcache.max_bytes()):
+        if path is not None and f[1].nbytes <= min(CACHE_MAX_BYTES, cache.max_bytes()):
             try:
                 d.mkdir(parents=True, exist_ok=True)
                 tmp = path.with_name(path.name + f".{os.getpid()}.tmp.npz")
                 np.savez(tmp, method=f[0], a=f[1], **({"piv": f[2]} if len(f) > 2 else {}))
                 os.replace(tmp, path)
-                diskcache.prune(d, keep=path)
+                cache.prune(d, keep=path)
             except OSError:
                 pass  # a read-only or full cache directory only costs speed
         return ps

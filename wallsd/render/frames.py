@@ -1,36 +1,25 @@
-"""Pictures of runs: offscreen pyvista frames of the spheres between the walls, and matplotlib
-line plots (traces in time, profiles across the gap).
+"""Offscreen pyvista pictures of a run: the spheres (true size, coloured by speed, cluster or
+plain) between the translucent walls, velocity arrows, the periodic images at the cell's ends,
+the camera and the time label; `render_frames` saves PNG files, `render_movie` one movie.
 
-Rendering needs no display: on Linux without ``DISPLAY`` VTK's EGL render window is chosen
-(``VTK_DEFAULT_OPENGL_WINDOW=vtkEGLRenderWindow``, set before pyvista is imported unless the
-variable is already set); any other offscreen VTK build (OSMesa) works through the same variable.
-`offscreen_problem` tells, in a subprocess that cannot crash the caller, whether it works.
-
-The plot helpers import matplotlib lazily; it is the optional extra ``wallsd[plot]``. Movies
-(`render_movie`, ``wallsd render --movie``) import imageio and imageio-ffmpeg lazily, the extra
+Rendering needs no display: pyvista is imported through `wallsd.io.vtk.import_pyvista`, which
+on Linux without ``DISPLAY`` sets ``VTK_DEFAULT_OPENGL_WINDOW=vtkEGLRenderWindow`` first (unless
+the variable is already set). Movies import imageio and imageio-ffmpeg lazily, the extra
 ``wallsd[movie]``.
-
-Command-line entry points (wired into ``wallsd`` by `wallsd.cli`): `add_render_arguments` +
-`cli_render`, `add_vtk_arguments` + `cli_vtk`, and the standalone `main_render` / `main_vtk`.
 """
 
 from __future__ import annotations
 
-import argparse
-import os
-import subprocess
-import sys
+import importlib
 from pathlib import Path
 
 import numpy as np
 
-from .errors import SceneError, WallsdError
-from .io.runfile import read_run
-from .io.vtk import _frame_indices, frames_to_write, import_pyvista, sphere_glyphs
+from ..errors import SceneError, WallsdError
+from ..io.runfile import read_run
+from ..io.vtk import frames_to_write, import_pyvista, sphere_glyphs
 
-__all__ = ["render_frames", "render_movie", "default_frames", "periodic_images", "offscreen_problem", "plot_trace", "plot_profile", "add_render_arguments",
-           "cli_render", "main_render", "add_vtk_arguments", "cli_vtk", "main_vtk", "COLOR_BY"]
-
+#: the sphere colourings of `render_frames` / `render_movie`
 COLOR_BY = ("speed", "cluster", "none")
 
 #: viridis sampled at 9 equidistant points (linearly interpolated to the lookup table)
@@ -71,57 +60,6 @@ def cluster_colors(labels) -> np.ndarray:
 
 
 # --------------------------------------------------------------------------------------
-# offscreen check
-# --------------------------------------------------------------------------------------
-_PROBE = r"""
-import os, sys
-if sys.platform.startswith("linux") and not os.environ.get("DISPLAY") and not os.environ.get("WAYLAND_DISPLAY"):
-    os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
-import numpy as np
-import pyvista as pv
-pv.OFF_SCREEN = True
-p = pv.Plotter(off_screen=True, window_size=(64, 48))
-p.set_background("white")
-p.add_mesh(pv.Sphere(), color="red")
-img = p.screenshot(return_img=True)
-kind = type(p.render_window).__name__
-p.close()
-print("WALLSD_PROBE", kind, img.shape[1], img.shape[0], float(img.std()))
-"""
-
-_probe_result: dict = {}
-
-
-def offscreen_problem(timeout: float = 120.0) -> str | None:
-    """None when pyvista can render offscreen here, else a sentence saying what fails.
-
-    The probe renders a tiny sphere in a subprocess (a broken OpenGL stack can abort the whole
-    process), once per interpreter."""
-    if "result" in _probe_result:
-        return _probe_result["result"]
-    try:
-        out = subprocess.run([sys.executable, "-c", _PROBE], capture_output=True, text=True, timeout=timeout,
-                             env=dict(os.environ))
-    except subprocess.TimeoutExpired:
-        res = f"the offscreen rendering probe did not finish in {timeout:g} s"
-    else:
-        line = [ln for ln in out.stdout.splitlines() if ln.startswith("WALLSD_PROBE")]
-        if out.returncode != 0 or not line:
-            tail = (out.stderr or out.stdout).strip().splitlines()[-3:]
-            res = (f"offscreen rendering with pyvista failed (exit code {out.returncode}): "
-                   + " | ".join(tail) + "; VTK needs an EGL or OSMesa capable build and its libraries "
-                   "(libEGL / libOSMesa), see VTK_DEFAULT_OPENGL_WINDOW")
-        else:
-            _, kind, w, h, std = line[0].split()
-            if (int(w), int(h)) != (64, 48) or float(std) == 0.0:
-                res = f"offscreen rendering with {kind} produced a blank or wrongly sized image ({w} x {h})"
-            else:
-                res = None
-    _probe_result["result"] = res
-    return res
-
-
-# --------------------------------------------------------------------------------------
 # frames
 # --------------------------------------------------------------------------------------
 def _check_size(size) -> tuple[int, int]:
@@ -135,6 +73,22 @@ def _check_size(size) -> tuple[int, int]:
     return w, h
 
 
+def _n_frames(run_path) -> int:
+    """Number of frames of a run file (read from the time axis alone; a file that is not a
+    readable run file gets `read_run`'s error)."""
+    try:
+        import h5py
+
+        with h5py.File(run_path, "r", locking=False) as f:
+            n = int(f["frames/time"].shape[0])
+        if n > 0:
+            return n
+    except Exception:
+        pass
+    return read_run(run_path).n_frames
+
+
+#: frames drawn by default (`default_frames`): the first, the last and the rest evenly between
 DEFAULT_FRAME_COUNT = 5
 #: formats `render_movie` writes, by file suffix
 MOVIE_SUFFIXES = (".mp4", ".mov", ".mkv", ".gif")
@@ -440,7 +394,7 @@ def _movie_writer(path: Path, fps: float, size):
     try:
         import imageio.v2 as iio
         if suffix != ".gif":
-            import imageio_ffmpeg  # noqa: F401  (the ffmpeg plugin's binary)
+            importlib.import_module("imageio_ffmpeg")  # the ffmpeg plugin's binary: present or ImportError
     except ImportError:
         raise WallsdError(f"writing a movie needs imageio and imageio-ffmpeg, which are not installed: {_MOVIE_HINT}") from None
     if suffix == ".gif":
@@ -489,260 +443,3 @@ def render_movie(run_path, movie_path, *, frames=None, every: int = 1, fps: floa
         if not ok:
             path.unlink(missing_ok=True)
     return path
-
-
-# --------------------------------------------------------------------------------------
-# matplotlib helpers
-# --------------------------------------------------------------------------------------
-def _figure(figsize):
-    try:
-        from matplotlib.figure import Figure
-    except ImportError:
-        raise WallsdError("plotting needs matplotlib, which is not installed: pip install wallsd[plot] "
-                          "(or pip install matplotlib)") from None
-    return Figure(figsize=figsize, layout="constrained")
-
-
-def _columns(values, n: int, what: str) -> np.ndarray:
-    v = np.asarray(values, float)
-    if v.ndim == 1:
-        v = v[:, None]
-    if v.ndim != 2 or v.shape[0] != n:
-        raise SceneError(f"{what}: expected shape ({n},) or ({n}, k) to match the {n} abscissae, got {np.shape(values)}")
-    return v
-
-
-def _labels(labels, k: int):
-    if labels is None:
-        return [None] * k
-    labels = [labels] if isinstance(labels, str) else list(labels)
-    if len(labels) != k:
-        raise SceneError(f"labels: {len(labels)} labels for {k} curves")
-    return labels
-
-
-def plot_trace(times, values, path, *, labels=None, xlabel: str = "time", ylabel: str = "", title: str | None = None,
-               logy: bool = False, figsize=(6.4, 4.0), dpi: int = 120) -> Path:
-    """Line plot of one or more quantities against time, saved to ``path`` (format from the
-    extension, e.g. .png, .pdf, .svg).
-
-    Parameters
-    ----------
-    times : (T,)
-    values : (T,) or (T, k), one curve per column
-    labels : None, a string or k strings (legend)
-    """
-    t = np.asarray(times, float).ravel()
-    v = _columns(values, len(t), "values")
-    fig = _figure(figsize)
-    ax = fig.add_subplot()
-    for col, lab in zip(v.T, _labels(labels, v.shape[1])):
-        ax.plot(t, col, label=lab)
-    ax.set_xlabel(xlabel)
-    ax.set_ylabel(ylabel)
-    if logy:
-        ax.set_yscale("log")
-    if title:
-        ax.set_title(title)
-    if labels is not None:
-        ax.legend()
-    ax.grid(True, alpha=0.3)
-    path = Path(path)
-    fig.savefig(path, dpi=dpi)
-    return path
-
-
-def plot_profile(y, values, path, *, height: float | None = None, labels=None, xlabel: str = "u_x",
-                 ylabel: str = "y", title: str | None = None, marker: str = "o", reference=None,
-                 figsize=(4.8, 5.0), dpi: int = 120) -> Path:
-    """A profile across the gap: ``values`` on the horizontal axis against the wall-normal
-    coordinate ``y`` on the vertical one, saved to ``path``.
-
-    Parameters
-    ----------
-    y : (B,) [length], e.g. bin centres
-    values : (B,) or (B, k), one profile per column (NaN where a bin is empty)
-    height : H; draws the walls y = 0 and y = H as horizontal lines
-    reference : optional callable y -> value (e.g. the Couette profile), drawn dashed
-    """
-    yy = np.asarray(y, float).ravel()
-    v = _columns(values, len(yy), "values")
-    fig = _figure(figsize)
-    ax = fig.add_subplot()
-    for col, lab in zip(v.T, _labels(labels, v.shape[1])):
-        ax.plot(col, yy, marker=marker, label=lab)
-    if reference is not None:
-        top = height if height is not None else float(np.nanmax(yy))
-        bot = 0.0 if height is not None else float(np.nanmin(yy))
-        ys = np.linspace(bot, top, 101)
-        ax.plot([reference(q) for q in ys], ys, "k--", lw=1, label="reference")
-    if height is not None:
-        for yw in (0.0, float(height)):
-            ax.axhline(yw, color="0.3", lw=2)
-        ax.set_ylim(-0.03 * height, 1.03 * height)
-    ax.set_xlabel(xlabel)
-    ax.set_ylabel(ylabel)
-    if title:
-        ax.set_title(title)
-    if labels is not None or reference is not None:
-        ax.legend()
-    ax.grid(True, alpha=0.3)
-    path = Path(path)
-    fig.savefig(path, dpi=dpi)
-    return path
-
-
-# --------------------------------------------------------------------------------------
-# command line (wired into `wallsd` by cli.py)
-# --------------------------------------------------------------------------------------
-def parse_frames(text: str | None):
-    """``None``/"" -> None (the command's default); "all" -> every frame; "5" -> [5];
-    "0,4,-1" -> [0, 4, -1]; "0:20:2" -> range (as a slice spec resolved later by `frame_list`)."""
-    if text is None or str(text).strip() == "":
-        return None
-    if str(text).strip().lower() == "all":
-        return [slice(None)]
-    items = []
-    for part in str(text).split(","):
-        part = part.strip()
-        try:
-            if ":" in part:
-                bits = part.split(":")
-                if len(bits) > 3:
-                    raise ValueError
-                items.append(slice(*[int(b) if b.strip() else None for b in bits]))
-            else:
-                items.append(int(part))
-        except ValueError:
-            raise SceneError(f"--frames: expected integers, ranges start:stop[:step] or a comma list, got {text!r}") from None
-    return items
-
-
-def frame_list(spec, n: int):
-    """Resolve a `parse_frames` result against a run of ``n`` frames (None stays None)."""
-    if spec is None:
-        return None
-    out = []
-    for s in spec:
-        out.extend(range(n)[s] if isinstance(s, slice) else [s])
-    return out
-
-
-def _parse_size(text: str) -> tuple[int, int]:
-    try:
-        w, h = str(text).lower().split("x")
-        return _check_size((int(w), int(h)))
-    except (ValueError, SceneError):
-        raise SceneError(f"--size: expected WIDTHxHEIGHT in pixels, e.g. 800x600, got {text!r}") from None
-
-
-def _n_frames(run_path) -> int:
-    """Number of frames of a run file (read from the time axis alone; a file that is not a
-    readable run file gets `read_run`'s error)."""
-    try:
-        import h5py
-
-        with h5py.File(run_path, "r", locking=False) as f:
-            n = int(f["frames/time"].shape[0])
-        if n > 0:
-            return n
-    except Exception:
-        pass
-    return read_run(run_path).n_frames
-
-
-def add_render_arguments(parser: argparse.ArgumentParser) -> argparse.ArgumentParser:
-    """Arguments of ``wallsd render``."""
-    parser.add_argument("run", help="HDF5 run file written by `wallsd run`")
-    parser.add_argument("--out", "-o", default=None, help="folder for the PNG files (default: RUN_frames next to the run file)")
-    parser.add_argument("--frames", default=None,
-                        help=f"frame indices: all | 5 | 0,4,-1 | 0:20:2 (default: {DEFAULT_FRAME_COUNT} frames, the "
-                             "first, the last and 3 evenly spaced between; all frames with --every or --movie)")
-    parser.add_argument("--every", type=int, default=1, help="keep every n-th of the chosen frames (default 1)")
-    parser.add_argument("--movie", default=None, metavar="FILE",
-                        help="write the frames into one movie FILE instead of PNG files: .mp4 (H.264; also .mov, "
-                             ".mkv) or .gif; needs pip install 'wallsd[movie]'")
-    parser.add_argument("--fps", type=float, default=20.0, help="movie frames per second (default 20)")
-    parser.add_argument("--size", default="800x600",
-                        help="image size WIDTHxHEIGHT in pixels (default 800x600; even numbers for video)")
-    parser.add_argument("--color-by", default="speed", choices=["speed", "none"],
-                        help="sphere colours: speed (default) or none; cluster colouring needs labels (Python API)")
-    parser.add_argument("--no-arrows", action="store_true", help="do not draw velocity arrows")
-    parser.add_argument("--quiet", "-q", action="store_true", help="no summary line")
-    return parser
-
-
-def cli_render(args) -> int:
-    """``wallsd render``: args from `add_render_arguments`. Returns exit code 0; raises
-    WallsdError (SceneError for bad input)."""
-    import time
-
-    spec = parse_frames(args.frames)
-    n = _n_frames(args.run)
-    frames = frame_list(spec, n) if spec is not None else None
-    size = _parse_size(args.size)
-    t0 = time.perf_counter()
-    if args.movie:
-        if args.out:
-            raise SceneError("--out is the folder for PNG files; with --movie give the movie's path to --movie")
-        movie = render_movie(args.run, args.movie, frames=frames, every=args.every, fps=args.fps, size=size,
-                             color_by=args.color_by, arrows=not args.no_arrows)
-        if not args.quiet:
-            k = len(_frame_indices(n, args.every, _selected_frames(n, frames, args.every, movie=True)))
-            print(f"wallsd: {k} frame(s) rendered into {movie} in {time.perf_counter() - t0:.3g} s", file=sys.stderr)
-        return 0
-    out = args.out or str(Path(args.run).with_suffix("")) + "_frames"
-    paths = render_frames(args.run, out, frames=frames, every=args.every, size=size,
-                          color_by=args.color_by, arrows=not args.no_arrows)
-    if not args.quiet:
-        more = (f" ({len(paths)} of {n}: --frames all for every frame, --movie FILE.mp4 for a movie)"
-                if frames is None and len(paths) < n and args.every == 1 else "")
-        print(f"wallsd: {len(paths)} frame(s) rendered to {out} in {time.perf_counter() - t0:.3g} s{more}",
-              file=sys.stderr)
-    return 0
-
-
-def add_vtk_arguments(parser: argparse.ArgumentParser) -> argparse.ArgumentParser:
-    """Arguments of ``wallsd vtk``."""
-    parser.add_argument("run", help="HDF5 run file written by `wallsd run`")
-    parser.add_argument("--out", "-o", default=None, help="folder for the VTK files (default: RUN_vtk next to the run file)")
-    parser.add_argument("--frames", default=None, help="frame indices: 5 | 0,4,-1 | 0:20:2 (default: all)")
-    parser.add_argument("--every", type=int, default=1, help="write every n-th frame (default 1)")
-    parser.add_argument("--quiet", "-q", action="store_true", help="no summary line")
-    return parser
-
-
-def cli_vtk(args) -> int:
-    """``wallsd vtk``: args from `add_vtk_arguments`. Returns exit code 0; raises WallsdError."""
-    import time
-
-    from .io.vtk import write_vtk
-
-    spec = parse_frames(args.frames)
-    frames = frame_list(spec, _n_frames(args.run)) if spec is not None else None
-    out = args.out or str(Path(args.run).with_suffix("")) + "_vtk"
-    t0 = time.perf_counter()
-    pvd = write_vtk(args.run, out, every=args.every, frames=frames)
-    if not args.quiet:
-        print(f"wallsd: VTK files in {out} ({time.perf_counter() - t0:.3g} s); open {pvd} in ParaView", file=sys.stderr)
-    return 0
-
-
-def _standalone(prog, add, func, argv) -> int:
-    parser = add(argparse.ArgumentParser(prog=prog))
-    args = parser.parse_args(argv)
-    try:
-        return func(args)
-    except WallsdError as exc:
-        print(f"{prog}: error: {exc}", file=sys.stderr)
-        return 2
-
-
-def main_render(argv=None) -> int:
-    """Standalone ``wallsd render`` (argv without the program name)."""
-    return _standalone("wallsd render", add_render_arguments, cli_render, argv)
-
-
-def main_vtk(argv=None) -> int:
-    """Standalone ``wallsd vtk`` (argv without the program name)."""
-    return _standalone("wallsd vtk", add_vtk_arguments, cli_vtk, argv)

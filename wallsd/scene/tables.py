@@ -1,71 +1,18 @@
-"""What to simulate: frozen dataclasses and a strict loader for TOML files and dicts.
-
-A scene is data only. Optional physics is ``None`` (off) unless the scene asks for it;
-unknown keys are errors with a "did you mean" hint; every array is checked for shape and
-finiteness, radii for positivity, spheres for overlap.
-
-Reduced units throughout (see ARCHITECTURE.md): reference radius a = 1, viscosity mu = 1.
-
-TOML layout (all tables except ``[spheres]`` optional)::
-
-    name = "two spheres"
-
-    [spheres]
-    positions = [[0.0, 0.0, 0.0], [3.0, 0.0, 0.0]]   # (N, 3) [length]
-    radii = [1.0, 1.0]            # (N,) [length]; or `radius = 1.0` for all
-    forces = [[0, 0, 0], ...]     # (N, 3) external force on each sphere [force]; default 0
-    torques = [[0, 0, 0], ...]    # (N, 3) external torque [force length]; default 0
-    fixed = [1]                   # indices of spheres whose motion is prescribed
-    velocities = [[...], ...]     # (N, 3) prescribed velocity, used for fixed spheres only
-    angular_velocities = [...]    # (N, 3) prescribed rotation, fixed spheres only
-
-    [flow]                        # imposed linear flow u(x) = G . x; give ONE of:
-    shear_rate = 1.0              #   simple shear u = shear_rate * y e_x  [1/time]
-    gradient = [[0,1,0],[0,0,0],[0,0,0]]   # G_ij = du_i/dx_j, trace-free
-    strain = [[...]]              #   or E (symmetric, trace-free) and ...
-    vorticity = [0, 0, -1]        #   ... vorticity w = curl u (Omega_inf = w/2)
-
-    [interparticle]               # off unless present
-    kind = "repulsion"            # F = F0 tau exp(-tau xi) / (1 - exp(-tau xi)), xi = gap / a_mean
-    F0 = 1.0
-    tau = 227.0
-
-    [lubrication]                 # off unless present
-    cutoff = 2.0                  # pairs with gap / a_mean < cutoff get near-field corrections
-
-    [numerics]
-    level = "FTS"                 # or "FT" (a lower-accuracy SD level: no stresslets)
-    symmetry = "auto"             # "auto" | "none" | "monolayer"
-
-    [run]
-    dt = 0.05                     # [time]
-    steps = 100
-    output = "run.h5"
-    output_every = 1
-"""
+"""The tables of a scene: frozen dataclasses for [spheres], [flow], [interparticle],
+[lubrication], [numerics], [run] and [walls], each validating itself on construction, and the
+parsers of the [spheres] and [flow] tables from dicts."""
 
 from __future__ import annotations
 
-import tomllib
-from dataclasses import asdict, dataclass, field, fields, replace
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
-from ._validate import array, check_keys, choice, number
-from .errors import OverlapError, SceneError
-
-__all__ = [
-    "Spheres",
-    "Flow",
-    "Repulsion",
-    "Lubrication",
-    "Numerics",
-    "Run",
-    "Scene",
-    "load_scene",
-]
+from .._validate import array, check_keys, choice, number
+from ..errors import SceneError
+from ..walls.mesh import PatchMesh
+from .presets import PRESETS
 
 #: Relative tolerance used to decide that a coordinate is exactly on the symmetry plane.
 PLANE_TOL = 1e-12
@@ -240,7 +187,7 @@ class Flow:
 
 
 @dataclass(frozen=True)
-class Repulsion:
+class Interparticle:
     """Short-range repulsion ``F0 tau exp(-tau xi) / (1 - exp(-tau xi))`` along the line of
     centres, ``xi = gap / a_mean`` with ``a_mean = (a_i + a_j)/2`` (Brady & Bossis 1985).
 
@@ -422,8 +369,6 @@ class Walls:
             if self.patch_size != 0.5 or self.patch_growth != 1.3:
                 raise SceneError("[walls]: patch_size / patch_growth describe generated meshes; remove them when "
                                  "bottom_mesh / top_mesh are given")
-            from .walls.mesh import PatchMesh
-
             meshes = []
             for name, y in (("bottom_mesh", 0.0), ("top_mesh", float(self.height))):
                 mesh = PatchMesh.read(Path(getattr(self, name)), y_wall=y, period=float(self.period))
@@ -468,185 +413,11 @@ class Walls:
         return getattr(self, "_meshes", None)
 
 
-@dataclass(frozen=True, eq=False)
-class Scene:
-    """Everything that defines one simulation. Build with `Scene.from_dict` or `load_scene`."""
-
-    spheres: Spheres
-    flow: Flow = field(default_factory=Flow)
-    interparticle: Repulsion | None = None
-    lubrication: Lubrication | None = None
-    numerics: Numerics = field(default_factory=Numerics)
-    run: Run = field(default_factory=Run)
-    name: str = "unnamed"
-    walls: Walls | None = None
-
-    def __post_init__(self):
-        if not isinstance(self.spheres, Spheres):
-            raise SceneError("Scene.spheres must be a Spheres instance")
-        if self.walls is not None:
-            if self.numerics.level == "FT":
-                raise SceneError("[numerics] level = 'FT' between walls: the FT level has no stresslets, so the "
-                                 "spheres would not feel the Couette strain; use level = 'FTS'")
-            amax = float(self.spheres.radii.max())
-            if self.walls.period <= 2 * amax:
-                raise SceneError(f"[walls] period {self.walls.period:g} <= 2 x the largest radius {amax:g}: a sphere "
-                                 "would overlap its own periodic image; enlarge the period")
-            zc = self.walls.near_half_width
-            zr = np.abs(self.spheres.positions[:, 2]) + self.spheres.radii
-            if (zr > zc - 1.0 * amax).any():
-                i = int(np.argmax(zr))
-                raise SceneError(f"sphere {i} reaches |z| + a = {zr[i]:.6g}, beyond the wall near region |z| <= "
-                                 f"{zc:g} (less one radius); enlarge [walls] half_width or move the sphere")
-            if not self.flow.is_zero:
-                raise SceneError("[flow] and [walls] both given: between walls the flow is made by the "
-                                 "moving walls (Couette); remove [flow]")
-            from .geometry import SlitCell
-
-            SlitCell(self.walls.height, self.walls.period).check_spheres(self.spheres.positions, self.spheres.radii,
-                                                                         error=OverlapError)
-            x = self.spheres.positions[:, 0]
-            if (x < 0).any() or (x >= self.walls.period).any():
-                i = int(np.nonzero((x < 0) | (x >= self.walls.period))[0][0])
-                raise SceneError(f"[spheres] positions: sphere {i} has x = {x[i]:.6g}, outside the period "
-                                 f"0 <= x < {self.walls.period:g}; wrap it into the cell")
-            # fixed spheres (prescribed motion) are checked like the free ones above: inside the
-            # walls, in the near region, in the period; a prescribed velocity with a y component
-            # that would carry one into a wall is stopped by the integrator (wallsd.integrate)
-            from .forces import near_pairs
-
-            i, j, _, _, xi = near_pairs(self.spheres.positions, self.spheres.radii, 1e-300, self.walls.period)
-            if len(i):
-                k = int(np.argmin(xi))
-                raise SceneError(f"spheres {i[k]} and {j[k]} overlap across the periodic boundary x = 0 / x = "
-                                 f"{self.walls.period:g} (scaled gap {xi[k]:.3g}); move them apart")
-        if self.lubrication is not None and self.spheres.n > 1:
-            from .hydro.lubrication import RATIO_RANGE
-
-            r = self.spheres.radii
-            ratio = float(r.max() / r.min())
-            if ratio > RATIO_RANGE[1] * (1 + 1e-12):
-                raise SceneError(
-                    f"[spheres] radii: radius ratio {ratio:.4g} (largest/smallest) with [lubrication] on; two-sphere "
-                    f"lubrication is tabulated for size ratios {RATIO_RANGE[0]:g} to {RATIO_RANGE[1]:g} (any two "
-                    "spheres may come close during a run); keep the radii within that ratio or remove [lubrication]")
-        if self.numerics.symmetry == "monolayer" and not is_monolayer(self):
-            raise SceneError(
-                "[numerics] symmetry = 'monolayer' needs all centres at z = 0, no external force "
-                "along z, no torque about x or y, no prescribed motion out of the plane and an "
-                f"in-plane flow; {monolayer_violation(self)}. Use symmetry = 'auto' or 'none'"
-            )
-
-        if self.numerics.level == "FT" and np.any(self.flow.strain):
-            raise SceneError(
-                "[numerics] level = 'FT' with a straining flow: the FT level has no stresslets, so the "
-                "spheres would not feel the imposed strain at all (each would just follow u_inf); use "
-                "level = 'FTS' (the default), or FT only for flows without strain (e.g. sedimentation)"
-            )
-
-    @property
-    def n_spheres(self) -> int:
-        return self.spheres.n
-
-    # -- construction --------------------------------------------------------------------
-    @classmethod
-    def from_dict(cls, d: dict[str, Any]) -> "Scene":
-        """Build a scene from a nested dict with the TOML layout of this module's docstring."""
-        check_keys(d, _TOP_KEYS, "scene:")
-        if "spheres" not in d:
-            raise SceneError("scene: missing required table [spheres] (positions and radii)")
-        spheres = _spheres_from(d["spheres"])
-        flow = _flow_from(d.get("flow", {}))
-        inter = None
-        if "interparticle" in d:
-            check_keys(d["interparticle"], ("kind", "F0", "tau", "walls"), "[interparticle]")
-            t = dict(d["interparticle"])
-            kind = t.pop("kind", "repulsion")
-            choice(kind, ("repulsion", "none"), "[interparticle] kind")
-            inter = None if kind == "none" else Repulsion(**t)
-            if kind == "none" and t:
-                raise SceneError(f"[interparticle] kind = 'none' but parameters {sorted(t)} given; remove them")
-        lub = None
-        if "lubrication" in d:
-            check_keys(d["lubrication"], ("enabled", "cutoff", "walls", "wall_cutoff"), "[lubrication]")
-            t = dict(d["lubrication"])
-            enabled = t.pop("enabled", True)
-            if not isinstance(enabled, bool):
-                raise SceneError(f"[lubrication] enabled: expected true or false, got {enabled!r}")
-            if not enabled and t:
-                raise SceneError(f"[lubrication] enabled = false but {sorted(t)} given; remove them or enable lubrication")
-            lub = Lubrication(**t) if enabled else None
-        walls = None
-        if "walls" in d:
-            check_keys(d["walls"], [f.name for f in fields(Walls)], "[walls]")
-            for req in ("height", "period"):
-                if req not in d["walls"]:
-                    raise SceneError(f"[walls]: missing required key {req!r}")
-            walls = Walls(**d["walls"])
-        num = d.get("numerics", {})
-        check_keys(num, [f.name for f in fields(Numerics)], "[numerics]")
-        if num.get("preset") is not None:
-            d = _apply_preset(d, num["preset"])
-            num = d["numerics"]
-            walls = Walls(**d["walls"]) if walls is not None else None
-        run = d.get("run", {})
-        check_keys(run, [f.name for f in fields(Run)], "[run]")
-        name = d.get("name", "unnamed")
-        if not isinstance(name, str):
-            raise SceneError(f"scene: name must be a string, got {name!r}")
-        return cls(
-            spheres=spheres,
-            flow=flow,
-            interparticle=inter,
-            lubrication=lub,
-            numerics=Numerics(**num),
-            run=Run(**run),
-            name=name,
-            walls=walls,
-        )
-
-    def to_dict(self) -> dict[str, Any]:
-        """Inverse of `from_dict` (only non-default optional entries), JSON/TOML friendly."""
-        s = self.spheres
-        sph: dict[str, Any] = {"positions": s.positions.tolist(), "radii": s.radii.tolist()}
-        for name in ("forces", "torques"):
-            if np.any(getattr(s, name)):
-                sph[name] = getattr(s, name).tolist()
-        if s.fixed.any():
-            sph["fixed"] = np.nonzero(s.fixed)[0].tolist()
-            for name in ("velocities", "angular_velocities"):
-                if np.any(getattr(s, name)):
-                    sph[name] = getattr(s, name).tolist()
-        d: dict[str, Any] = {"name": self.name, "spheres": sph}
-        if not self.flow.is_zero:
-            d["flow"] = {"gradient": self.flow.gradient.tolist()}
-        if self.interparticle is not None:
-            d["interparticle"] = {"kind": "repulsion", **asdict(self.interparticle)}
-        if self.lubrication is not None:
-            d["lubrication"] = asdict(self.lubrication)
-        if self.walls is not None:
-            w = {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in
-                 ((f.name, getattr(self.walls, f.name)) for f in fields(Walls) if not f.name.startswith("_"))}
-            d["walls"] = {k: v for k, v in w.items() if v is not None}
-        d["numerics"] = asdict(self.numerics)
-        d["run"] = asdict(self.run)
-        return d
-
-    def with_positions(self, positions: np.ndarray) -> "Scene":
-        """A copy with new sphere positions (validated: overlaps are rejected)."""
-        return replace(self, spheres=replace(self.spheres, positions=positions))
-
-    def replace(self, **changes) -> "Scene":
-        """`dataclasses.replace` for scenes (validation runs again)."""
-        return replace(self, **changes)
-
-
-_TOP_KEYS = ("name", "spheres", "flow", "interparticle", "lubrication", "numerics", "run", "walls")
-_SPHERE_KEYS = ("positions", "radii", "radius", "forces", "torques", "fixed", "velocities", "angular_velocities")
+SPHERE_KEYS = ("positions", "radii", "radius", "forces", "torques", "fixed", "velocities", "angular_velocities")
 
 
 def _spheres_from(t: dict) -> Spheres:
-    check_keys(t, _SPHERE_KEYS, "[spheres]")
+    check_keys(t, SPHERE_KEYS, "[spheres]")
     if "positions" not in t:
         raise SceneError("[spheres]: missing required key 'positions' (a list of [x, y, z])")
     if isinstance(t["positions"], (list, tuple)) and len(t["positions"]) == 0:
@@ -705,132 +476,3 @@ def _flow_from(t: dict) -> Flow:
     # G = E + W with W_ij = -(1/2) eps_ijk w_k
     W = 0.5 * np.array([[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]])
     return Flow(gradient=e + W)
-
-
-def monolayer_violation(scene: Scene) -> str | None:
-    """Why the monolayer (z -> -z mirror) reduction does not apply, or None if it does."""
-    s = scene.spheres
-    scale = max(1.0, float(np.abs(s.positions).max()))
-    z = np.abs(s.positions[:, 2])
-    if (z > PLANE_TOL * scale).any():
-        i = int(np.argmax(z))
-        return f"sphere {i} has z = {s.positions[i, 2]:.6g}"
-    for name, comps in (("forces", [2]), ("torques", [0, 1]), ("velocities", [2]), ("angular_velocities", [0, 1])):
-        v = getattr(s, name)[:, comps]
-        if np.any(v):
-            i = int(np.nonzero(np.abs(v).sum(axis=1))[0][0])
-            return f"sphere {i} has out-of-plane {name} {getattr(s, name)[i].tolist()}"
-    g = scene.flow.gradient
-    if np.any(g[2, :]) or np.any(g[:, 2]):
-        return f"the flow gradient has out-of-plane entries {g.tolist()}"
-    w = scene.walls
-    if w is not None and (w.top_velocity[2] != 0 or w.bottom_velocity[2] != 0):
-        return "a wall moves along z"
-    return None
-
-
-def is_monolayer(scene: Scene) -> bool:
-    """True if the scene is symmetric under z -> -z (monolayer reduction applies)."""
-    return monolayer_violation(scene) is None
-
-
-#: Measured presets of the numerical knobs (benchmarks/report.py; README "Presets"): for each
-#: table, the keys a scene gets when it does not set them itself.
-PRESETS = {
-    "fast": {"walls": {"patch_size": 1.0, "patch_growth": 1.4, "images": 1},
-             "numerics": {"far_field_refresh": 0.25}, "run": {"tolerance": 1e-2}},
-    "default": {"walls": {"patch_size": 0.5, "patch_growth": 1.3, "images": 2},
-                "numerics": {"far_field_refresh": 0.1}, "run": {"tolerance": 1e-3}},
-    "accurate": {"walls": {"patch_size": 0.35, "patch_growth": 1.2, "images": 4},
-                 "numerics": {"far_field_refresh": 0.0}, "run": {"tolerance": 1e-4}},
-}
-
-
-#: What each preset claims (measured, benchmarks/report.py 2026-12-15; checked by
-#: tests/validation/test_presets.py): relative error of the normal mobility of one sphere at
-#: mid-channel (H = 10 a, Swan & Brady 2010), of a forced sphere's velocity in a short cell
-#: (L = H = 10 a) against 8 images, and of the mean eta_r over two strain units of a phi_A = 0.4
-#: cell against a converged run.
-PRESET_CLAIMS = {
-    "fast": {"mid_channel_normal": 1e-3, "images": 1e-2, "eta_r": 1e-2},
-    "default": {"mid_channel_normal": 4e-4, "images": 1.5e-3, "eta_r": 3e-3},
-    "accurate": {"mid_channel_normal": 2.5e-4, "images": 1.5e-4, "eta_r": 1e-3},
-}
-
-
-def _apply_preset(d: dict, name: str) -> dict:
-    """A copy of the scene dict with the preset's knobs filled in where the scene is silent."""
-    choice(name, tuple(PRESETS), "[numerics] preset")
-    out = {k: (dict(v) if isinstance(v, dict) else v) for k, v in d.items()}
-    for table, knobs in PRESETS[name].items():
-        if table == "walls" and ("walls" not in out or out["walls"].get("bottom_mesh")):
-            continue  # no walls, or meshes from files: the patch knobs do not apply
-        t = out.setdefault(table, {})
-        for k, v in knobs.items():
-            t.setdefault(k, v)
-    return out
-
-
-def apply_overrides(d: dict, overrides) -> dict:
-    """Apply ``"table.key=value"`` overrides (the CLI's ``--set``) to a scene dict, in place.
-
-    ``value`` is read as a TOML value (``2.5``, ``true``, ``[1.0, 0.0, 0.0]``, ``"x.h5"``); a bare
-    word that is not valid TOML is taken as a string. ``key=value`` without a table sets a
-    top-level key (e.g. ``name``). Unknown keys are caught by `Scene.from_dict` as usual.
-    """
-    for item in overrides or ():
-        if not isinstance(item, str) or "=" not in item:
-            raise SceneError(f"--set: expected table.key=value, got {item!r}")
-        key, raw = item.split("=", 1)
-        key = key.strip()
-        try:
-            value = tomllib.loads(f"v = {raw.strip()}")["v"]
-        except tomllib.TOMLDecodeError:
-            value = raw.strip()
-        parts = key.split(".")
-        if not all(parts) or len(parts) > 2:
-            raise SceneError(f"--set: expected table.key=value (one dot), got {item!r}")
-        if len(parts) == 1:
-            d[parts[0]] = value
-        else:
-            t = d.setdefault(parts[0], {})
-            if not isinstance(t, dict):
-                raise SceneError(f"--set {item!r}: [{parts[0]}] is not a table in this scene")
-            t[parts[1]] = value
-    return d
-
-
-def read_toml(path: str | Path, what: str) -> dict:
-    """The TOML file ``path`` as a dict; SceneError naming the ``what`` file ("scene", "sweep")
-    when it is missing or not valid UTF-8 TOML."""
-    p = Path(path)
-    if not p.is_file():
-        raise SceneError(f"{what} file {str(p)!r} not found; give the path to a .toml {what} file")
-    try:
-        with p.open("rb") as fh:
-            return tomllib.load(fh)
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
-        raise SceneError(f"{what} file {str(p)!r} is not valid TOML (UTF-8 text): {exc}") from None
-
-
-def load_scene(path: str | Path, overrides=None) -> Scene:
-    """Read a scene from a TOML file (layout in this module's docstring), with optional
-    ``"table.key=value"`` overrides (`apply_overrides`).
-
-    Raises
-    ------
-    SceneError
-        file missing or not valid TOML, unknown keys, bad values.
-    """
-    p = Path(path)
-    d = read_toml(p, "scene")
-    w = d.get("walls")
-    if isinstance(w, dict):
-        for key in ("bottom_mesh", "top_mesh"):
-            if isinstance(w.get(key), str) and not Path(w[key]).is_absolute():
-                w[key] = str((p.parent / w[key]).resolve())
-    apply_overrides(d, overrides)
-    sc = Scene.from_dict(d)
-    if sc.name == "unnamed":
-        sc = replace(sc, name=p.stem)
-    return sc

@@ -1,0 +1,212 @@
+"""The `Scene`: everything that defines one simulation, validated as a whole on construction
+(tables against each other, spheres against the walls), built from a dict (`Scene.from_dict`)
+and written back (`Scene.to_dict`); the monolayer symmetry test."""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field, fields, replace
+from typing import Any
+
+import numpy as np
+
+from .._validate import check_keys, choice
+from ..errors import OverlapError, SceneError
+from ..forces import near_pairs
+from ..geometry import SlitCell
+from ..hydro.lubrication import RATIO_RANGE
+from .presets import apply_preset
+from .tables import PLANE_TOL, Flow, Interparticle, Lubrication, Numerics, Run, Spheres, Walls, _flow_from, _spheres_from
+
+@dataclass(frozen=True, eq=False)
+class Scene:
+    """Everything that defines one simulation. Build with `Scene.from_dict` or `load_scene`."""
+
+    spheres: Spheres
+    flow: Flow = field(default_factory=Flow)
+    interparticle: Interparticle | None = None
+    lubrication: Lubrication | None = None
+    numerics: Numerics = field(default_factory=Numerics)
+    run: Run = field(default_factory=Run)
+    name: str = "unnamed"
+    walls: Walls | None = None
+
+    def __post_init__(self):
+        if not isinstance(self.spheres, Spheres):
+            raise SceneError("Scene.spheres must be a Spheres instance")
+        if self.walls is not None:
+            if self.numerics.level == "FT":
+                raise SceneError("[numerics] level = 'FT' between walls: the FT level has no stresslets, so the "
+                                 "spheres would not feel the Couette strain; use level = 'FTS'")
+            amax = float(self.spheres.radii.max())
+            if self.walls.period <= 2 * amax:
+                raise SceneError(f"[walls] period {self.walls.period:g} <= 2 x the largest radius {amax:g}: a sphere "
+                                 "would overlap its own periodic image; enlarge the period")
+            zc = self.walls.near_half_width
+            zr = np.abs(self.spheres.positions[:, 2]) + self.spheres.radii
+            if (zr > zc - 1.0 * amax).any():
+                i = int(np.argmax(zr))
+                raise SceneError(f"sphere {i} reaches |z| + a = {zr[i]:.6g}, beyond the wall near region |z| <= "
+                                 f"{zc:g} (less one radius); enlarge [walls] half_width or move the sphere")
+            if not self.flow.is_zero:
+                raise SceneError("[flow] and [walls] both given: between walls the flow is made by the "
+                                 "moving walls (Couette); remove [flow]")
+            SlitCell(self.walls.height, self.walls.period).check_spheres(self.spheres.positions, self.spheres.radii,
+                                                                         error=OverlapError)
+            x = self.spheres.positions[:, 0]
+            if (x < 0).any() or (x >= self.walls.period).any():
+                i = int(np.nonzero((x < 0) | (x >= self.walls.period))[0][0])
+                raise SceneError(f"[spheres] positions: sphere {i} has x = {x[i]:.6g}, outside the period "
+                                 f"0 <= x < {self.walls.period:g}; wrap it into the cell")
+            # fixed spheres (prescribed motion) are checked like the free ones above: inside the
+            # walls, in the near region, in the period; a prescribed velocity with a y component
+            # that would carry one into a wall is stopped by the integrator (wallsd.integrate)
+            i, j, _, _, xi = near_pairs(self.spheres.positions, self.spheres.radii, 1e-300, self.walls.period)
+            if len(i):
+                k = int(np.argmin(xi))
+                raise SceneError(f"spheres {i[k]} and {j[k]} overlap across the periodic boundary x = 0 / x = "
+                                 f"{self.walls.period:g} (scaled gap {xi[k]:.3g}); move them apart")
+        if self.lubrication is not None and self.spheres.n > 1:
+            r = self.spheres.radii
+            ratio = float(r.max() / r.min())
+            if ratio > RATIO_RANGE[1] * (1 + 1e-12):
+                raise SceneError(
+                    f"[spheres] radii: radius ratio {ratio:.4g} (largest/smallest) with [lubrication] on; two-sphere "
+                    f"lubrication is tabulated for size ratios {RATIO_RANGE[0]:g} to {RATIO_RANGE[1]:g} (any two "
+                    "spheres may come close during a run); keep the radii within that ratio or remove [lubrication]")
+        if self.numerics.symmetry == "monolayer" and not is_monolayer(self):
+            raise SceneError(
+                "[numerics] symmetry = 'monolayer' needs all centres at z = 0, no external force "
+                "along z, no torque about x or y, no prescribed motion out of the plane and an "
+                f"in-plane flow; {monolayer_violation(self)}. Use symmetry = 'auto' or 'none'"
+            )
+
+        if self.numerics.level == "FT" and np.any(self.flow.strain):
+            raise SceneError(
+                "[numerics] level = 'FT' with a straining flow: the FT level has no stresslets, so the "
+                "spheres would not feel the imposed strain at all (each would just follow u_inf); use "
+                "level = 'FTS' (the default), or FT only for flows without strain (e.g. sedimentation)"
+            )
+
+    @property
+    def n_spheres(self) -> int:
+        return self.spheres.n
+
+    # -- construction --------------------------------------------------------------------
+    @classmethod
+    def from_dict(cls, d: dict[str, Any]) -> "Scene":
+        """Build a scene from a nested dict with the TOML layout of this module's docstring."""
+        check_keys(d, _TOP_KEYS, "scene:")
+        if "spheres" not in d:
+            raise SceneError("scene: missing required table [spheres] (positions and radii)")
+        spheres = _spheres_from(d["spheres"])
+        flow = _flow_from(d.get("flow", {}))
+        inter = None
+        if "interparticle" in d:
+            check_keys(d["interparticle"], ("kind", "F0", "tau", "walls"), "[interparticle]")
+            t = dict(d["interparticle"])
+            kind = t.pop("kind", "repulsion")
+            choice(kind, ("repulsion", "none"), "[interparticle] kind")
+            inter = None if kind == "none" else Interparticle(**t)
+            if kind == "none" and t:
+                raise SceneError(f"[interparticle] kind = 'none' but parameters {sorted(t)} given; remove them")
+        lub = None
+        if "lubrication" in d:
+            check_keys(d["lubrication"], ("enabled", "cutoff", "walls", "wall_cutoff"), "[lubrication]")
+            t = dict(d["lubrication"])
+            enabled = t.pop("enabled", True)
+            if not isinstance(enabled, bool):
+                raise SceneError(f"[lubrication] enabled: expected true or false, got {enabled!r}")
+            if not enabled and t:
+                raise SceneError(f"[lubrication] enabled = false but {sorted(t)} given; remove them or enable lubrication")
+            lub = Lubrication(**t) if enabled else None
+        walls = None
+        if "walls" in d:
+            check_keys(d["walls"], [f.name for f in fields(Walls)], "[walls]")
+            for req in ("height", "period"):
+                if req not in d["walls"]:
+                    raise SceneError(f"[walls]: missing required key {req!r}")
+            walls = Walls(**d["walls"])
+        num = d.get("numerics", {})
+        check_keys(num, [f.name for f in fields(Numerics)], "[numerics]")
+        if num.get("preset") is not None:
+            d = apply_preset(d, num["preset"])
+            num = d["numerics"]
+            walls = Walls(**d["walls"]) if walls is not None else None
+        run = d.get("run", {})
+        check_keys(run, [f.name for f in fields(Run)], "[run]")
+        name = d.get("name", "unnamed")
+        if not isinstance(name, str):
+            raise SceneError(f"scene: name must be a string, got {name!r}")
+        return cls(
+            spheres=spheres,
+            flow=flow,
+            interparticle=inter,
+            lubrication=lub,
+            numerics=Numerics(**num),
+            run=Run(**run),
+            name=name,
+            walls=walls,
+        )
+
+    def to_dict(self) -> dict[str, Any]:
+        """Inverse of `from_dict` (only non-default optional entries), JSON/TOML friendly."""
+        s = self.spheres
+        sph: dict[str, Any] = {"positions": s.positions.tolist(), "radii": s.radii.tolist()}
+        for name in ("forces", "torques"):
+            if np.any(getattr(s, name)):
+                sph[name] = getattr(s, name).tolist()
+        if s.fixed.any():
+            sph["fixed"] = np.nonzero(s.fixed)[0].tolist()
+            for name in ("velocities", "angular_velocities"):
+                if np.any(getattr(s, name)):
+                    sph[name] = getattr(s, name).tolist()
+        d: dict[str, Any] = {"name": self.name, "spheres": sph}
+        if not self.flow.is_zero:
+            d["flow"] = {"gradient": self.flow.gradient.tolist()}
+        if self.interparticle is not None:
+            d["interparticle"] = {"kind": "repulsion", **asdict(self.interparticle)}
+        if self.lubrication is not None:
+            d["lubrication"] = asdict(self.lubrication)
+        if self.walls is not None:
+            w = {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in
+                 ((f.name, getattr(self.walls, f.name)) for f in fields(Walls) if not f.name.startswith("_"))}
+            d["walls"] = {k: v for k, v in w.items() if v is not None}
+        d["numerics"] = asdict(self.numerics)
+        d["run"] = asdict(self.run)
+        return d
+
+    def with_positions(self, positions: np.ndarray) -> "Scene":
+        """A copy with new sphere positions (validated: overlaps are rejected)."""
+        return replace(self, spheres=replace(self.spheres, positions=positions))
+
+    def replace(self, **changes) -> "Scene":
+        """`dataclasses.replace` for scenes (validation runs again)."""
+        return replace(self, **changes)
+
+
+_TOP_KEYS = ("name", "spheres", "flow", "interparticle", "lubrication", "numerics", "run", "walls")
+def monolayer_violation(scene: Scene) -> str | None:
+    """Why the monolayer (z -> -z mirror) reduction does not apply, or None if it does."""
+    s = scene.spheres
+    scale = max(1.0, float(np.abs(s.positions).max()))
+    z = np.abs(s.positions[:, 2])
+    if (z > PLANE_TOL * scale).any():
+        i = int(np.argmax(z))
+        return f"sphere {i} has z = {s.positions[i, 2]:.6g}"
+    for name, comps in (("forces", [2]), ("torques", [0, 1]), ("velocities", [2]), ("angular_velocities", [0, 1])):
+        v = getattr(s, name)[:, comps]
+        if np.any(v):
+            i = int(np.nonzero(np.abs(v).sum(axis=1))[0][0])
+            return f"sphere {i} has out-of-plane {name} {getattr(s, name)[i].tolist()}"
+    g = scene.flow.gradient
+    if np.any(g[2, :]) or np.any(g[:, 2]):
+        return f"the flow gradient has out-of-plane entries {g.tolist()}"
+    w = scene.walls
+    if w is not None and (w.top_velocity[2] != 0 or w.bottom_velocity[2] != 0):
+        return "a wall moves along z"
+    return None
+
+
+def is_monolayer(scene: Scene) -> bool:
+    """True if the scene is symmetric under z -> -z (monolayer reduction applies)."""
+    return monolayer_violation(scene) is None
