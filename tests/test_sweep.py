@@ -137,7 +137,7 @@ def test_interrupted_sweep_resumes_without_rerunning_finished_members(local_run,
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor
 
-    from wallsd.sweep import _ThreadEnvironment
+    from wallsd.sweep.run import _ThreadEnvironment
 
     sw0, local = local_run
     shutil.copytree(sw0.output_dir, tmp_path / "out")
@@ -254,7 +254,7 @@ def _dies_on_1(spec):
 
 
 def test_a_dying_worker_fails_only_its_member():
-    from wallsd.sweep import _run_local
+    from wallsd.sweep.run import _run_local
 
     got = {}
     specs = [{"index": i, "point": 0, "name": f"m{i}", "file": f"m{i}.h5", "params": {}, "seed": i} for i in range(4)]

@@ -28,7 +28,7 @@ def unknown_key(key, allowed, where: str) -> SceneError:
 def check_keys(table, allowed, where: str) -> None:
     """Raise SceneError unless ``table`` is a dict whose keys are all in ``allowed``."""
     if not isinstance(table, dict):
-        raise SceneError(f"{where}: expected a table (dict), got {type(table).__name__}")
+        raise SceneError(f"{where.rstrip(':')}: expected a table (dict), got {type(table).__name__}")
     for key in table:
         if key not in allowed:
             raise unknown_key(key, allowed, where)

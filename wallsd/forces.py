@@ -15,6 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from .errors import OverlapError
+from .geometry import minimum_image
 
 REPULSION_RANGE = 40.0
 
@@ -49,8 +50,7 @@ def near_pairs(positions: np.ndarray, radii: np.ndarray, max_gap: float, period:
         return e, e, np.zeros((0, 3)), np.zeros(0), np.zeros(0)
     i, j = pairs[:, 0], pairs[:, 1]
     rvec = positions[j] - positions[i]
-    if period is not None:
-        rvec[:, 0] -= period * np.round(rvec[:, 0] / period)
+    rvec[:, 0] = minimum_image(rvec[:, 0], period)
     r = np.linalg.norm(rvec, axis=1)
     amean = 0.5 * (radii[i] + radii[j])
     xi = (r - radii[i] - radii[j]) / amean

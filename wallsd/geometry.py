@@ -13,6 +13,15 @@ import numpy as np
 from .errors import OverlapError, SceneError
 
 
+def minimum_image(dx, period):
+    """x separations dx [length] mapped to the nearest periodic image, ``dx - L round(dx / L)``
+    (so |dx| <= L/2); a copy, unchanged when ``period`` is None."""
+    dx = np.array(dx, dtype=float)
+    if period is not None:
+        dx -= period * np.round(dx / period)
+    return dx
+
+
 @dataclass(frozen=True)
 class SlitCell:
     """Walls at ``y = 0`` and ``y = height``; periodic in x with ``period`` (None: not periodic).
@@ -35,8 +44,7 @@ class SlitCell:
     def minimum_image(self, d: np.ndarray) -> np.ndarray:
         """Separation vectors (..., 3) mapped to the nearest periodic image in x."""
         d = np.array(d, dtype=float)
-        if self.period is not None:
-            d[..., 0] -= self.period * np.round(d[..., 0] / self.period)
+        d[..., 0] = minimum_image(d[..., 0], self.period)
         return d
 
     def wrap(self, positions: np.ndarray) -> np.ndarray:

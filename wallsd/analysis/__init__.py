@@ -1,2 +1,3 @@
 """Analysis of solved configurations and runs: rheology (viscosity by two routes, normal stress
-differences), profiles, clusters, g(r), block averages. Pure functions of results."""
+differences), profiles, clusters, g(r) (pairs), block averages (statistics); `observables`
+re-exports the last four. Pure functions of results."""

@@ -28,6 +28,7 @@ import numpy as np
 
 from ..errors import OverlapError
 from ..forces import near_pairs
+from ..geometry import minimum_image
 
 MAX_HALVINGS = 8
 GAP_FLOOR = 1e-10
@@ -95,8 +96,7 @@ def _step_problem(x_old: np.ndarray, x_new: np.ndarray, radii: np.ndarray, cell=
     if xi[k] <= GAP_FLOOR:
         return (int(i[k]), int(j[k])), f"gap {xi[k]:.3g} a (floor {GAP_FLOOR:g})"
     dvec = x_old[j] - x_old[i]
-    if period is not None:
-        dvec[:, 0] -= period * np.round(dvec[:, 0] / period)
+    dvec[:, 0] = minimum_image(dvec[:, 0], period)
     d_old = np.linalg.norm(dvec, axis=1)
     xi_old = (d_old - radii[i] - radii[j]) / (0.5 * (radii[i] + radii[j]))
     ratio = xi_old / xi

@@ -41,9 +41,10 @@ import math
 
 import numpy as np
 
+from .._validate import array, number
 from ..errors import SceneError
 from ..forces import near_pairs
-from ..geometry import SlitCell
+from ..geometry import SlitCell, minimum_image
 
 #: Densest packing of equal disks in the plane, pi / (2 sqrt 3) = 0.9069 [1].
 HEX_PACKING = math.pi / (2.0 * math.sqrt(3.0))
@@ -108,13 +109,12 @@ def random_monolayer(n, phi_area, height, period=None, *, radius=1.0, polydisper
     --------
     >>> pos, radii, L = random_monolayer(49, 0.7, 19.6, seed=1)   # a/H = 0.051, dense
     """
-    n = _count(n)
-    cell_h = _positive(height, "height")
+    n = number(n, "random_monolayer: n", integer=True, positive=True)
+    cell_h = number(height, "random_monolayer: height", positive=True)
     SlitCell(cell_h)  # the shared validation of H
-    min_gap = _nonneg(min_gap, "min_gap")
-    wall_gap = _nonneg(wall_gap, "wall_gap")
-    if isinstance(mc_sweeps, bool) or not isinstance(mc_sweeps, (int, np.integer)) or mc_sweeps < 0:
-        raise SceneError(f"random_monolayer: mc_sweeps: expected an integer >= 0, got {mc_sweeps!r}")
+    min_gap = number(min_gap, "random_monolayer: min_gap", nonneg=True)
+    wall_gap = number(wall_gap, "random_monolayer: wall_gap", nonneg=True)
+    mc_sweeps = number(mc_sweeps, "random_monolayer: mc_sweeps", integer=True, nonneg=True)
     radii = _radii(n, radius, polydisperse)
     area = math.pi * float(np.sum(radii**2))
     L = _period(n, phi_area, period, area, cell_h)
@@ -175,44 +175,14 @@ def random_monolayer(n, phi_area, height, period=None, *, radius=1.0, polydisper
 # ----------------------------------------------------------------------------- arguments
 
 
-def _count(n) -> int:
-    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
-        raise SceneError(f"random_monolayer: n: expected an integer >= 1 (number of spheres), got {n!r}")
-    return int(n)
-
-
-def _positive(v, name) -> float:
-    try:
-        f = float(v)
-    except (TypeError, ValueError):
-        f = float("nan")
-    if not (math.isfinite(f) and f > 0):
-        raise SceneError(f"random_monolayer: {name}: expected a positive number, got {v!r}")
-    return f
-
-
-def _nonneg(v, name) -> float:
-    try:
-        f = float(v)
-    except (TypeError, ValueError):
-        f = float("nan")
-    if not (math.isfinite(f) and f >= 0):
-        raise SceneError(f"random_monolayer: {name}: expected a number >= 0 [length], got {v!r}")
-    return f
-
-
 def _radii(n, radius, polydisperse) -> np.ndarray:
-    r = np.asarray(radius, dtype=float)
-    if r.ndim == 0:
+    if np.ndim(radius) == 0:
+        r = array(radius, (), "random_monolayer: radius")
         radii = np.full(n, float(r))
         if polydisperse is not None:
-            try:
-                ratio, fraction = (float(v) for v in polydisperse)
-            except (TypeError, ValueError):
-                raise SceneError(
-                    f"random_monolayer: polydisperse: expected (ratio, number fraction), got {polydisperse!r}"
-                ) from None
-            if not (math.isfinite(ratio) and ratio > 0 and 0.0 <= fraction <= 1.0):
+            where = "random_monolayer: polydisperse (ratio, number fraction)"
+            ratio, fraction = (float(v) for v in array(polydisperse, (2,), where))
+            if not (ratio > 0 and 0.0 <= fraction <= 1.0):
                 raise SceneError(
                     f"random_monolayer: polydisperse: expected ratio > 0 and 0 <= fraction <= 1, got "
                     f"ratio {ratio!r}, fraction {fraction!r}"
@@ -225,12 +195,8 @@ def _radii(n, radius, polydisperse) -> np.ndarray:
             raise SceneError(
                 "random_monolayer: polydisperse given together with an array of radii; give one of them"
             )
-        if r.shape != (n,):
-            raise SceneError(
-                f"random_monolayer: radius: expected a number or an array of shape ({n},), got shape {r.shape}"
-            )
-        radii = r.copy()
-    if not (np.all(np.isfinite(radii)) and np.all(radii > 0)):
+        radii = array(radius, (n,), "random_monolayer: radius (a number or one per sphere)")
+    if not np.all(radii > 0):
         raise SceneError(f"random_monolayer: radii must be positive and finite, got min {np.min(radii)!r}")
     return radii
 
@@ -239,16 +205,16 @@ def _period(n, phi_area, period, area, height) -> float:
     if period is None:
         if phi_area is None:
             raise SceneError("random_monolayer: give phi_area or period (got neither)")
-        phi = _positive(phi_area, "phi_area")
+        phi = number(phi_area, "random_monolayer: phi_area", positive=True)
         if phi >= HEX_PACKING:
             raise SceneError(
                 f"random_monolayer: phi_area = {phi:g} is not below the close packing of disks "
                 f"{HEX_PACKING:.4f}; request a lower phi_area"
             )
         return area / (phi * height)
-    L = _positive(period, "period")
+    L = number(period, "random_monolayer: period", positive=True)
     if phi_area is not None:
-        phi = _positive(phi_area, "phi_area")
+        phi = number(phi_area, "random_monolayer: phi_area", positive=True)
         got = area / (L * height)
         if abs(got - phi) > 1e-9 * phi:
             raise SceneError(
@@ -385,8 +351,7 @@ def _hard_disk_mc(rng, xy, radii, L, H, min_gap, wall_gap, sweeps):
             a = radii[i]
             if yn - a < wall_gap or H - yn - a < wall_gap:
                 continue
-            dx = x - xn
-            dx -= L * np.round(dx / L)
+            dx = minimum_image(x - xn, L)
             gaps = np.hypot(dx, y - yn) - radii - a
             gaps[i] = np.inf
             if gaps.min() > min_gap:

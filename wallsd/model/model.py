@@ -37,9 +37,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .._validate import array
 from ..dofs import components_to_tensor, tensor_to_components
-from ..errors import SceneError, SolverError
-from ..forces import repulsion_forces, wall_repulsion_forces
+from ..errors import OverlapError, SceneError, SolverError
+from ..forces import near_pairs, repulsion_forces, wall_repulsion_forces
 from ..geometry import SlitCell
 from ..hydro.lubrication import lubrication_correction
 from ..hydro.linalg import partitioned_solve, spd_inverse
@@ -261,6 +262,28 @@ class Model:
         if ref is not None:
             self._far_matrix(np.asarray(ref, float))
 
+    # -- configurations ----------------------------------------------------------------------
+    def check_positions(self, positions) -> np.ndarray:
+        """``positions`` as a float (N, 3) array, or an error at the boundary: SceneError for a
+        wrong shape, NaN or inf, or a sphere beyond the walls' near region in z; OverlapError for
+        two spheres that touch or overlap (also across the periodic boundary) or a sphere that
+        touches or crosses a wall."""
+        x = array(positions, (self.n_spheres, 3), "positions")
+        i, j, _, _, xi = near_pairs(x, self.radii, 0.0, self.period)
+        if len(i):
+            k = int(np.argmin(xi))
+            raise OverlapError(f"spheres {i[k]} and {j[k]} touch or overlap (scaled gap {xi[k]:.3g}); a configuration "
+                               "needs positive gaps")
+        if self.cell is not None:
+            self.cell.check_spheres(x, self.radii, error=OverlapError)
+            zc = float(self.scene.walls.near_half_width)
+            zr = np.abs(x[:, 2]) + self.radii
+            if (zr > zc - float(self.radii.max())).any():
+                k = int(np.argmax(zr))
+                raise SceneError(f"sphere {k} reaches |z| + a = {zr[k]:.6g}, beyond the wall near region |z| <= {zc:g} "
+                                 "(less one radius); enlarge [walls] half_width")
+        return x
+
     # -- matrices ----------------------------------------------------------------------------
     def far_field_matrix(self, positions) -> np.ndarray:
         """The far-field grand mobility (never cached): M-infinity, or between walls the
@@ -383,7 +406,7 @@ class Model:
         -------
         Solution (sign conventions in this module's docstring)
         """
-        x = np.array(self.scene.spheres.positions if positions is None else positions, dtype=float)
+        x = self.check_positions(self.scene.spheres.positions if positions is None else positions)
         if self.plan.route == "mobility":
             A = self._far_matrix(x)
         else:

@@ -51,8 +51,6 @@ from .presets import PRESET_CLAIMS, PRESETS
 from .scene import Scene, is_monolayer, monolayer_violation
 from .tables import PLANE_TOL, SPHERE_KEYS, Flow, Interparticle, Lubrication, Numerics, Run, Spheres, Walls, check_overlaps
 
-Repulsion = Interparticle  # transitional names, removed once the sweep package uses the new ones
-_SPHERE_KEYS = SPHERE_KEYS
 
 __all__ = ["Scene", "Spheres", "Flow", "Interparticle", "Lubrication", "Numerics", "Run", "Walls", "load_scene",
            "read_toml", "apply_overrides", "SPHERE_KEYS", "is_monolayer", "monolayer_violation", "check_overlaps", "PRESETS",

@@ -1,0 +1,169 @@
+"""Profiles across the gap: bin-averaged sphere velocity and the local area and volume fractions.
+
+Pure functions: arrays in, small named tuples out. Conventions as everywhere in wallsd: x flow
+(periodic, period L), y wall normal (walls at y = 0 and y = H), monolayer centres at z = 0;
+reduced units a = 1, mu = 1. Several frames may be passed at once: the statistics are then
+accumulated over all of them.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from .._validate import array, number
+from ..errors import SceneError
+from ._inputs import edges, in_slit, radii as check_radii
+
+__all__ = ["VelocityProfile", "velocity_profile", "ConcentrationProfile", "concentration_profile"]
+
+
+class VelocityProfile(NamedTuple):
+    """Bin-averaged velocity across the slit (see `velocity_profile`)."""
+
+    centres: np.ndarray  #: (B,) bin centres y_b [length]
+    mean: np.ndarray  #: (B,) mean U_x of the centres in each bin [velocity]; NaN for an empty bin
+    count: np.ndarray  #: (B,) number of samples in each bin
+    stderr: np.ndarray  #: (B,) standard error of the mean [velocity]; NaN for fewer than 2 samples
+
+
+def velocity_profile(positions_y, velocities_x, height, bins) -> VelocityProfile:
+    """Mean streamwise sphere velocity in bins of the wall-normal coordinate.
+
+    For bin b = [y_b, y_{b+1}) (the last bin closed) with the n_b samples k whose centre lies in it:
+
+        mean_b = (1/n_b) sum_k U_x,k,
+        stderr_b = s_b / sqrt(n_b),   s_b^2 = sum_k (U_x,k - mean_b)^2 / (n_b - 1).
+
+    The standard error treats the samples as independent; for samples from successive frames of
+    one run use `block_average` on the per-frame bin means instead.
+
+    Parameters
+    ----------
+    positions_y : (..., N) array_like [length]
+        Centre y coordinates (any shape, e.g. (T, N) for T frames), 0 <= y <= H.
+    velocities_x : array_like, same shape [velocity]
+        U_x of the same spheres.
+    height : float [length]
+        Wall separation H.
+    bins : int or (B+1,) array_like
+        Number of equal bins on [0, H], or increasing edges in [0, H] [length]. Samples outside
+        the edges are not counted.
+
+    Returns
+    -------
+    VelocityProfile
+        ``(centres, mean, count, stderr)``.
+    """
+    what = "velocity_profile"
+    H = number(height, f"{what}: height", positive=True)
+    y = np.asarray(positions_y, dtype=float).ravel()
+    u = np.asarray(velocities_x, dtype=float)
+    if u.shape != np.shape(positions_y):
+        raise SceneError(
+            f"{what}: velocities_x has shape {u.shape}, positions_y {np.shape(positions_y)}; expected the "
+            f"same shape (one U_x per centre)"
+        )
+    u = u.ravel()
+    in_slit(y, H, what)
+    e = edges(bins, 0.0, H, what)
+    nb = len(e) - 1
+    k = np.searchsorted(e, y, side="right") - 1
+    k[y == e[-1]] = nb - 1
+    ok = (k >= 0) & (k < nb)
+    k, u = k[ok], u[ok]
+    count = np.bincount(k, minlength=nb)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        mean = np.bincount(k, weights=u, minlength=nb) / count
+        ss = np.bincount(k, weights=(u - mean[k]) ** 2, minlength=nb)
+        stderr = np.where(count > 1, np.sqrt(ss / np.maximum(count - 1, 1) / np.maximum(count, 1)), np.nan)
+    mean = np.where(count > 0, mean, np.nan)
+    return VelocityProfile(0.5 * (e[1:] + e[:-1]), mean, count, stderr)
+
+
+class ConcentrationProfile(NamedTuple):
+    """Local area and volume fractions across the slit (see `concentration_profile`)."""
+
+    centres: np.ndarray  #: (B,) bin centres [length]
+    area_fraction: np.ndarray  #: (B,) fraction of the bin's area in the plane z = 0 covered by discs [1]
+    volume_fraction: np.ndarray  #: (B,) fraction of the bin's slab volume filled by spheres [1]
+
+
+def _disc_primitive(t, a):
+    """int_0^t 2 sqrt(a^2 - s^2) ds for |t| <= a: the disc area between two chords [length^2]."""
+    return t * np.sqrt(np.maximum(a * a - t * t, 0.0)) + a * a * np.arcsin(np.clip(t / a, -1.0, 1.0))
+
+
+def _ball_primitive(t, a):
+    """int_0^t pi (a^2 - s^2) ds for |t| <= a: the ball volume between two planes [length^3]."""
+    return np.pi * (a * a * t - t**3 / 3.0)
+
+
+def concentration_profile(positions_y, radii, height, bins, period, slab=2.0) -> ConcentrationProfile:
+    """Exact local area fraction (and slab volume fraction) of a monolayer in bins of y.
+
+    Sphere i (centre y_i at z = 0, radius a_i) cuts the plane z = 0 in a disc; the part of the
+    disc inside bin b = [y_b, y_{b+1}] has the area (t = y - y_i, clipped to [-a_i, a_i])
+
+        A_ib = F(t_1) - F(t_0),   F(t) = t sqrt(a_i^2 - t^2) + a_i^2 arcsin(t / a_i),
+
+    the integral of the chord length 2 sqrt(a_i^2 - t^2); likewise the part of the ball is
+    V_ib = G(t_1) - G(t_0), G(t) = pi (a_i^2 t - t^3 / 3). Then, averaged over frames,
+
+        area_fraction_b   = sum_i A_ib / (L (y_{b+1} - y_b)),
+        volume_fraction_b = sum_i V_ib / (L (y_{b+1} - y_b) slab).
+
+    With bins covering [0, H], ``sum_b area_fraction_b dy_b / H = sum_i pi a_i^2 / (L H)``, the
+    total area fraction, exactly (up to round-off), whatever the bins.
+
+    Parameters
+    ----------
+    positions_y : (N,) or (T, N) array_like [length]
+        Centre y coordinates (T frames of the same N spheres), 0 <= y <= H.
+    radii : float or (N,) array_like [length]
+    height : float [length]
+        H.
+    bins : int or (B+1,) array_like
+        Number of equal bins on [0, H], or increasing edges in [0, H] [length].
+    period : float [length]
+        L, the x extent of the counted cell.
+    slab : float [length]
+        Thickness in z of the layer the volume fraction refers to (default 2 = one diameter of a
+        monolayer of unit spheres); at least the largest diameter, so that every sphere lies in it.
+
+    Returns
+    -------
+    ConcentrationProfile
+        ``(centres, area_fraction, volume_fraction)``.
+    """
+    what = "concentration_profile"
+    H = number(height, f"{what}: height", positive=True)
+    L = number(period, f"{what}: period", positive=True)
+    if np.ndim(positions_y) not in (1, 2):
+        raise SceneError(f"{what}: positions_y: expected shape (N,) or (T, N), got {np.shape(positions_y)}")
+    y = array(positions_y, (-1,) * np.ndim(positions_y), f"{what}: positions_y", finite=False)
+    if y.ndim == 1:
+        y = y[None, :]
+    T, n = y.shape
+    a = check_radii(radii, n, what)
+    in_slit(y, H, what)
+    slab = number(slab, f"{what}: slab")
+    if not slab >= 2.0 * a.max() * (1 - 1e-12):
+        raise SceneError(
+            f"{what}: slab: expected a thickness >= the largest diameter {2 * a.max():g} [length], got {slab!r}; "
+            f"the volume fraction counts whole spheres"
+        )
+    e = edges(bins, 0.0, H, what)
+    area = np.zeros(len(e) - 1)
+    vol = np.zeros(len(e) - 1)
+    aa = np.broadcast_to(a, y.shape).ravel()
+    yy = y.ravel()
+    chunk = max(1, 2_000_000 // len(e))
+    for s in range(0, len(yy), chunk):
+        yc, ac = yy[s:s + chunk, None], aa[s:s + chunk, None]
+        t = np.clip(e[None, :] - yc, -ac, ac)
+        area += np.diff(_disc_primitive(t, ac), axis=1).sum(axis=0)
+        vol += np.diff(_ball_primitive(t, ac), axis=1).sum(axis=0)
+    cell = L * np.diff(e) * T
+    return ConcentrationProfile(0.5 * (e[1:] + e[:-1]), area / cell, vol / (cell * slab))
