@@ -3,7 +3,7 @@
 Prints, for N = 2..20: U/U_SB for an axial force on one end sphere (U = mean axial velocity of
 the chain) and S12/S12_SB for a chain along the compressional axis of a pure strain, with
 lubrication (full SD) and far-field only (no lubrication), and the run time of each solve.
-Slender-body formulas: wallsd.chains (Batchelor 1970, 1971).
+Slender-body formulas: wallsd.experiments.chains (Batchelor 1970, 1971).
 
 Run: python benchmarks/chains.py
 """

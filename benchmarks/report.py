@@ -209,10 +209,10 @@ def write(out: Path, append: bool = False):
         lines += ["| " + " | ".join(_fmt(r[c]) for c in cols) + " |" for r in rows]
         lines.append("")
         try:
-            from wallsd.render import _figure
+            from wallsd.render import new_figure
 
             tcol = [c for c in cols if c.endswith(" s")][-1]
-            fig = _figure((5.0, 3.5))
+            fig = new_figure((5.0, 3.5))
             ax = fig.add_subplot()
             for c in cols:
                 if c.startswith("err") or c.startswith("rel err") or c.startswith("max"):

@@ -7,7 +7,7 @@ between 1 a and the cutoff 2 a the cell's own far-field extras are blended back 
 the patch walls alone give the far field. In these periodic two-wall cells the "error" against
 the one-wall solution beyond the cutoff is mostly physics the one-wall solution lacks: the
 periodic images (a mean flow, ~h/L for the parallel modes) and the far wall (normal modes). The exact values
-are the sphere-plane functions of `wallsd.spherewall` (validated against Brenner, Jeffery,
+are the sphere-plane functions of `wallsd.hydro.spherewall` (validated against Brenner, Jeffery,
 O'Neill, Dean & O'Neill and GCB in tests/validation/test_sphere_wall_functions.py). Cells:
 H = max(40, 4 h), L = H / 2, patch edge H / 40 (so the cell is wide compared with the gap; the
 far wall's second reflection is part of the "error" beyond the cutoff).

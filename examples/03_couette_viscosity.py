@@ -59,9 +59,9 @@ def main(smoke: bool = False, out_dir: str | Path = "examples_output") -> dict:
         print(f"  cluster gap < {gap:g} a: spans {100 * frac:.1f} % of the time; mean eta_r when spanning "
               f"{eta_span:.3f}, otherwise {eta_rest:.3f}")
     try:
-        from wallsd.render import _figure
+        from wallsd.render import new_figure
 
-        fig = _figure((7.0, 3.6))
+        fig = new_figure((7.0, 3.6))
         ax = fig.add_subplot()
         ax.plot(a["time"], a["eta_wall"], lw=0.8, label="wall force")
         ax.plot(a["time"], a["eta_stresslet"], "--", lw=0.8, label="stresslets")

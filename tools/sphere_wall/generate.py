@@ -369,7 +369,7 @@ def check_published(report: list) -> dict:
 
 
 def two_sphere_comparison() -> list:
-    """Sign/normalization check against wallsd.twosphere at lambda = 10 (rows for the README)."""
+    """Sign/normalization check against wallsd.hydro.twosphere at lambda = 10 (rows for the README)."""
     from wallsd.hydro.twosphere import FUNCTION_NAMES, resistance_scalars
     idx = {n: k for k, n in enumerate(FUNCTION_NAMES)}
     lam = 10.0

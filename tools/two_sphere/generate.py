@@ -57,7 +57,7 @@ XI_A = 0.03          # fit window xi in [XI_A, xi_b(lambda)], xi_b = 0.1 + 0.06 
 XI_JOIN = 0.065      # near-contact form used for xi < XI_JOIN (all lambda)
 S_FAR = 4.0          # plain series for s >= S_FAR
 NFIT = 100
-FORMAT_VERSION = 1   # layout of the npz, checked by wallsd.twosphere
+FORMAT_VERSION = 1   # layout of the npz, checked by wallsd.hydro.twosphere
 M_PERT = 300         # truncation of the rounding-sensitivity rerun
 
 FUNCTION_NAMES = ("XA11", "XA12", "YA11", "YA12", "YB11", "YB12", "XC11", "XC12",

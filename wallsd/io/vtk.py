@@ -46,11 +46,13 @@ import numpy as np
 from ..errors import SceneError, WallsdError
 from .runfile import RunFrames, read_run, run_walls
 
-__all__ = ["write_vtk", "write_pvd", "read_pvd",
+__all__ = ["write_vtk", "write_pvd", "read_pvd", "frame_indices",
            "sphere_glyphs", "import_pyvista"]
 
 
-def _frame_indices(n: int, every: int = 1, frames=None) -> list[int]:
+def frame_indices(n: int, every: int = 1, frames=None) -> list[int]:
+    """The frame indices to write of a run with ``n`` frames: ``frames`` (None: all; negative
+    from the end) thinned to every ``every``-th, checked."""
     if isinstance(every, bool) or not isinstance(every, (int, np.integer)) or every < 1:
         raise SceneError(f"every: expected a positive integer, got {every!r}")
     if frames is None:
@@ -239,7 +241,7 @@ def frames_to_write(run_path, out_dir, every, frames, clusters, name):
     """What `write_vtk` and `wallsd.render.render_run` start from: (run, frame indices, cluster
     labels per written frame or None, output folder (created), file stem)."""
     run = read_run(run_path)
-    idx = _frame_indices(run.n_frames, every, frames)
+    idx = frame_indices(run.n_frames, every, frames)
     labels = _clusters_for(clusters, run, idx)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)

@@ -33,12 +33,12 @@ from .cli import add_render_arguments, add_vtk_arguments, cli_render, cli_vtk, f
 from .frames import (COLOR_BY, SPHERE_COLOR, WALL_COLOR, _PALETTE, _camera, _selected_frames, _view_box, _viridis_values,
                      default_frames, periodic_images, render_frames, render_movie, world_to_pixel)
 from .offscreen import offscreen_problem
-from .plots import _figure, plot_profile, plot_trace
+from .plots import new_figure, plot_profile, plot_trace
 
 __all__ = ["render_frames", "render_movie", "default_frames", "periodic_images", "offscreen_problem", "plot_trace",
            "plot_profile", "add_render_arguments", "cli_render", "main_render", "add_vtk_arguments", "cli_vtk",
-           "main_vtk", "COLOR_BY", "SPHERE_COLOR", "WALL_COLOR", "world_to_pixel", "parse_frames", "frame_list"]
+           "main_vtk", "COLOR_BY", "SPHERE_COLOR", "WALL_COLOR", "world_to_pixel", "parse_frames", "frame_list",
+           "new_figure"]
 
-#: private helpers that wallsd.sweep, the examples, benchmarks and tests import from here
-#: (``from wallsd.render import _figure``); kept importable, not part of `__all__`
-_INTERNAL = (_figure, _PALETTE, _viridis_values, _selected_frames, _camera, _view_box)
+#: private helpers the tests import from here; kept importable, not part of `__all__`
+_INTERNAL = (_PALETTE, _viridis_values, _selected_frames, _camera, _view_box)

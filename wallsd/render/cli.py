@@ -10,7 +10,7 @@ import sys
 from pathlib import Path
 
 from ..errors import SceneError, WallsdError
-from ..io.vtk import _frame_indices
+from ..io.vtk import frame_indices
 from .frames import DEFAULT_FRAME_COUNT, _check_size, _n_frames, _selected_frames, render_frames, render_movie
 
 
@@ -92,7 +92,7 @@ def cli_render(args) -> int:
         movie = render_movie(args.run, args.movie, frames=frames, every=args.every, fps=args.fps, size=size,
                              color_by=args.color_by, arrows=not args.no_arrows)
         if not args.quiet:
-            k = len(_frame_indices(n, args.every, _selected_frames(n, frames, args.every, movie=True)))
+            k = len(frame_indices(n, args.every, _selected_frames(n, frames, args.every, movie=True)))
             print(f"wallsd: {k} frame(s) rendered into {movie} in {time.perf_counter() - t0:.3g} s", file=sys.stderr)
         return 0
     out = args.out or str(Path(args.run).with_suffix("")) + "_frames"

@@ -12,7 +12,9 @@ import numpy as np
 from ..errors import SceneError, WallsdError
 
 
-def _figure(figsize):
+def new_figure(figsize):
+    """A matplotlib Figure of ``figsize`` (inches) without a GUI backend; a WallsdError saying
+    how to install matplotlib (``wallsd[plot]``) when it is missing."""
     try:
         from matplotlib.figure import Figure
     except ImportError:
@@ -52,7 +54,7 @@ def plot_trace(times, values, path, *, labels=None, xlabel: str = "time", ylabel
     """
     t = np.asarray(times, float).ravel()
     v = _columns(values, len(t), "values")
-    fig = _figure(figsize)
+    fig = new_figure(figsize)
     ax = fig.add_subplot()
     for col, lab in zip(v.T, _labels(labels, v.shape[1])):
         ax.plot(t, col, label=lab)
@@ -85,7 +87,7 @@ def plot_profile(y, values, path, *, height: float | None = None, labels=None, x
     """
     yy = np.asarray(y, float).ravel()
     v = _columns(values, len(yy), "values")
-    fig = _figure(figsize)
+    fig = new_figure(figsize)
     ax = fig.add_subplot()
     for col, lab in zip(v.T, _labels(labels, v.shape[1])):
         ax.plot(col, yy, marker=marker, label=lab)

@@ -178,7 +178,7 @@ def plot_sweep(points: list, parameters: list, quantity: str, path, *, ylabel: s
     combination of the other parameters, saved to ``path``."""
     import numpy as np
 
-    from ..render import _figure
+    from ..render import new_figure
 
     key, others = parameters[0], parameters[1:]
     xs_all = [pt["params"][key] for pt in points]
@@ -194,7 +194,7 @@ def plot_sweep(points: list, parameters: list, quantity: str, path, *, ylabel: s
         xv = float(x) if numeric else float(categories.index(show(x)))
         err = s["error"] if s["error"] is not None else np.nan
         groups.setdefault(label, []).append((xv, s["mean"], err))
-    fig = _figure(figsize)
+    fig = new_figure(figsize)
     ax = fig.add_subplot()
     for label, rows in groups.items():
         rows.sort()
