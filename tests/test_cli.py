@@ -190,17 +190,17 @@ def test_report_vtk_render_mesh_validate_and_set(tmp_path, monkeypatch, capsys):
     assert main(["mesh", "broken.vtu"]) == 2
 
 
-def test_killed_run_leaves_a_readable_file_and_resumes(tmp_path):
-    """A run killed with SIGKILL mid-run leaves every flushed frame readable, and --resume
-    completes it to the same end as an uninterrupted run."""
-    import signal
+def start_run_past_frames(tmp_path, steps: int, frames: int = 5, **popen):
+    """Start ``wallsd run`` of `SCENE` (``steps`` steps) in a subprocess in ``tmp_path`` and return
+    (process, command, run file) once the file holds more than ``frames`` frames (or the process
+    ended, or 300 s passed)."""
     import subprocess
     import sys
     import time
 
-    (tmp_path / "s.toml").write_text(SCENE.replace("steps = 10", "steps = 400"))
+    (tmp_path / "s.toml").write_text(SCENE.replace("steps = 10", f"steps = {steps}"))
     cmd = [sys.executable, "-m", "wallsd.cli", "run", "s.toml", "-q"]
-    p = subprocess.Popen(cmd, cwd=tmp_path)
+    p = subprocess.Popen(cmd, cwd=tmp_path, **popen)
     h5 = tmp_path / "pair.h5"
     t0 = time.time()
     while time.time() - t0 < 300 and p.poll() is None:
@@ -208,10 +208,21 @@ def test_killed_run_leaves_a_readable_file_and_resumes(tmp_path):
         if h5.exists():
             try:
                 with h5py.File(h5, "r", locking=False) as f:
-                    if f["frames/time"].shape[0] > 5:
+                    if f["frames/time"].shape[0] > frames:
                         break
             except Exception:
                 pass
+    return p, cmd, h5
+
+
+def test_killed_run_leaves_a_readable_file_and_resumes(tmp_path):
+    """A run killed with SIGKILL mid-run leaves every flushed frame readable, and --resume
+    completes it to the same end as an uninterrupted run."""
+    import signal
+    import subprocess
+    import sys
+
+    p, cmd, h5 = start_run_past_frames(tmp_path, 400)
     assert p.poll() is None, "the run ended before it could be killed (no frames seen in time)"
     p.send_signal(signal.SIGKILL)
     p.wait()

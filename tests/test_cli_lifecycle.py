@@ -11,7 +11,7 @@ import h5py
 import numpy as np
 import pytest
 
-from tests.test_cli import SCENE  # the small three-sphere scene of the CLI tests
+from tests.test_cli import SCENE, start_run_past_frames  # the small three-sphere scene of the CLI tests
 from wallsd.cli import EXIT_CODES, main
 
 #: two spheres pushed into each other with no repulsion and no lubrication: the integrator can
@@ -55,20 +55,7 @@ def test_overlap_during_a_run_exits_3_and_keeps_the_frames(tmp_path, monkeypatch
 def test_ctrl_c_prints_one_line_and_resume_completes(tmp_path):
     """SIGINT (Ctrl-C) during a run: exit 130, one line saying what was kept and how to resume,
     no traceback; --resume then ends where an uninterrupted run ends."""
-    (tmp_path / "s.toml").write_text(SCENE.replace("steps = 10", "steps = 600"))
-    cmd = [sys.executable, "-m", "wallsd.cli", "run", "s.toml", "-q"]
-    p = subprocess.Popen(cmd, cwd=tmp_path, stderr=subprocess.PIPE, text=True)
-    h5 = tmp_path / "pair.h5"
-    t0 = time.time()
-    while time.time() - t0 < 300 and p.poll() is None:
-        time.sleep(0.02)
-        if h5.exists():
-            try:
-                with h5py.File(h5, "r", locking=False) as f:
-                    if f["frames/time"].shape[0] > 5:
-                        break
-            except Exception:
-                pass
+    p, cmd, h5 = start_run_past_frames(tmp_path, 600, stderr=subprocess.PIPE, text=True)
     assert p.poll() is None, "the run ended before it could be interrupted"
     p.send_signal(signal.SIGINT)
     _, err = p.communicate(timeout=120)
