@@ -153,3 +153,55 @@ def test_mirror_reduction_rows_equal_the_even_mode_projection():
     ref = full @ w.mirror_basis
     assert len(reps) <= 0.6 * w.n_patches  # 3 of 5 z-strips here (the middle one is its own mirror)
     assert np.allclose(half[:, cols] * scale, ref, rtol=1e-13, atol=1e-15 * np.abs(ref).max())
+
+
+def test_factorisation_guard_decision_and_effect(monkeypatch):
+    """Dense factorisations of SAFE_DENSE_N unknowns or more run with one BLAS thread (the
+    threaded OpenBLAS of the wheels crashes in a Cholesky of ~16,500 unknowns on this machine);
+    the decision, and that the limit is in force inside the guard (a unit test, not a 3 GB matrix)."""
+    from threadpoolctl import threadpool_info
+
+    from wallsd.hydro import linalg
+
+    assert linalg.blas_threads_for(linalg.SAFE_DENSE_N - 1) is None
+    assert linalg.blas_threads_for(linalg.SAFE_DENSE_N) == 1
+    assert linalg.SAFE_DENSE_N < 16500
+    monkeypatch.setenv("WALLSD_SAFE_DENSE_N", "40")
+    assert linalg.blas_threads_for(40) == 1 and linalg.blas_threads_for(39) is None
+    blas = [d for d in threadpool_info() if d["user_api"] == "blas"]
+    with linalg.dense_guard(50):
+        assert all(d["num_threads"] == 1 for d in threadpool_info() if d["user_api"] == "blas")
+    assert [d["num_threads"] for d in threadpool_info() if d["user_api"] == "blas"] == [d["num_threads"] for d in blas]
+    # the guarded routes give the same numbers
+    rng = np.random.default_rng(0)
+    A = rng.normal(size=(60, 60))
+    A = A @ A.T + 60 * np.eye(60)
+    assert np.allclose(linalg.spd_inverse(A, "A") @ A, np.eye(60), atol=1e-12)
+    W = A[:48, :48]
+    B = np.zeros((48, 3))
+    for c in range(3):
+        B[c::3, c] = 1.0
+    from wallsd.walls.slit import PatchSystem
+
+    ps = PatchSystem(W, B)
+    b, c = rng.normal(size=48), np.zeros(3)
+    x = ps.solve(b, c)
+    K = np.block([[W, B], [B.T, np.zeros((3, 3))]])
+    assert np.allclose(x, np.linalg.solve(K, np.r_[b, c])[:48], rtol=1e-11, atol=1e-12)
+
+
+def test_a_system_too_large_for_memory_is_refused_before_work(monkeypatch):
+    import pytest
+
+    import wallsd
+    from wallsd.errors import SceneError
+    from wallsd.hydro import linalg
+
+    sc = wallsd.Scene.from_dict({"spheres": {"positions": [[5.0, 5.0, 0.0]]},
+                                 "walls": {"height": 10.0, "period": 10.0, "top_velocity": [1.0, 0.0, 0.0],
+                                           "patch_size": 1.5, "patch_growth": 1.6}})
+    monkeypatch.setattr(linalg, "available_memory", lambda: 2**20)  # pretend: 1 MiB free
+    with pytest.raises(SceneError, match=r"needs about .* GiB of memory, 0\.0 GiB are available; use fewer spheres"):
+        wallsd.Model(sc)
+    monkeypatch.setattr(linalg, "available_memory", lambda: None)  # unknown: no refusal
+    wallsd.Model(sc)

@@ -5,24 +5,89 @@ A symmetric positive definite ``A`` (a grand mobility or resistance) is split in
 unknown entries; the principal block of the unknowns is factored by Cholesky; the residual and
 LAPACK's reciprocal condition estimate are reported, and a solve whose residual exceeds
 `RESIDUAL_TOL` is rejected (`SolverError`).
+
+Two guards keep a large problem from crashing the process:
+
+* `dense_guard`: the threaded OpenBLAS of the current numpy/scipy wheels segfaults in a dense
+  Cholesky of about 16,500 unknowns or more on a 2-core machine (a bare
+  ``numpy.linalg.cholesky`` of a random SPD 19,440 x 19,440 matrix kills the process; with one
+  thread it works). Factorisations and triangular solves of `SAFE_DENSE_N` unknowns or more
+  therefore run with the BLAS limited to one thread (threadpoolctl); below it, as fast as the
+  BLAS goes. ``WALLSD_SAFE_DENSE_N`` overrides the size.
+* `check_memory`: a problem whose dense matrices would not fit in the memory available is
+  refused before any heavy work, with what it needs and what to change.
 """
 
 from __future__ import annotations
 
+import os
+from contextlib import contextmanager
+
 import numpy as np
 import scipy.linalg as sla
 
-from ..errors import SolverError
+from ..errors import SceneError, SolverError
 
-__all__ = ["RESIDUAL_TOL", "spd_inverse", "partitioned_solve"]
+__all__ = ["RESIDUAL_TOL", "SAFE_DENSE_N", "spd_inverse", "partitioned_solve", "dense_guard", "blas_threads_for",
+           "check_memory", "available_memory"]
 
 #: Relative residual above which a solve is rejected.
 RESIDUAL_TOL = 1e-8
 
+#: Dense factorisations of this many unknowns or more run with one BLAS thread (module
+#: docstring; the crash was seen from about 16,500; this leaves a margin).
+SAFE_DENSE_N = 12000
+
+
+def blas_threads_for(n: int) -> int | None:
+    """The BLAS thread limit for a dense factorisation of ``n`` unknowns: 1 at or above
+    `SAFE_DENSE_N` (or ``$WALLSD_SAFE_DENSE_N``), None (no limit) below."""
+    env = os.environ.get("WALLSD_SAFE_DENSE_N")
+    limit = int(env) if env and env.strip().isdigit() else SAFE_DENSE_N
+    return 1 if int(n) >= limit else None
+
+
+@contextmanager
+def dense_guard(n: int):
+    """Run the block with the BLAS limited as `blas_threads_for` says for ``n`` unknowns."""
+    threads = blas_threads_for(n)
+    if threads is None:
+        yield
+        return
+    from threadpoolctl import threadpool_limits
+
+    with threadpool_limits(limits=threads, user_api="blas"):
+        yield
+
+
+def available_memory() -> int | None:
+    """Bytes of memory available to a new allocation (Linux ``MemAvailable``), or None if unknown."""
+    try:
+        with open("/proc/meminfo") as fh:
+            for line in fh:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except OSError:
+        pass
+    try:
+        return int(os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE"))
+    except (ValueError, OSError, AttributeError):
+        return None
+
+
+def check_memory(nbytes: float, what: str, advice: str, *, fraction: float = 0.8) -> None:
+    """Raise SceneError when ``nbytes`` exceeds ``fraction`` of the available memory (before the
+    work starts: a refusal, not a crash or a swap storm)."""
+    avail = available_memory()
+    if avail is not None and nbytes > fraction * avail:
+        raise SceneError(f"{what} needs about {nbytes / 2**30:.1f} GiB of memory, {avail / 2**30:.1f} GiB are "
+                         f"available; {advice}")
+
 
 def _factor_spd(A: np.ndarray, what: str):
     try:
-        c = sla.cho_factor(A, lower=False, check_finite=True)
+        with dense_guard(A.shape[0]):
+            c = sla.cho_factor(A, lower=False, check_finite=True)
     except np.linalg.LinAlgError:
         raise SolverError(
             f"{what} is not positive definite (Cholesky failed, size {A.shape[0]}); the "
@@ -36,13 +101,15 @@ def _factor_spd(A: np.ndarray, what: str):
 def spd_inverse(A: np.ndarray, what: str) -> np.ndarray:
     """Inverse of a symmetric positive definite matrix by LAPACK potrf + potri (n^3 flops),
     returned symmetric. Raises SolverError if A is not positive definite."""
-    c, info = sla.lapack.dpotrf(A, lower=False, clean=False)
+    with dense_guard(A.shape[0]):
+        c, info = sla.lapack.dpotrf(A, lower=False, clean=False)
     if info != 0:
         raise SolverError(
             f"{what} is not positive definite (Cholesky failed at row {info}, size {A.shape[0]}); the "
             "configuration is probably unphysical (overlapping or touching spheres)"
         )
-    inv, info = sla.lapack.dpotri(c, lower=False)
+    with dense_guard(A.shape[0]):
+        inv, info = sla.lapack.dpotri(c, lower=False)
     if info != 0:
         raise SolverError(f"{what}: inversion failed (LAPACK dpotri info {info})")
     upper = np.triu(inv)

@@ -43,7 +43,7 @@ from ..errors import OverlapError, SceneError, SolverError
 from ..forces import near_pairs, repulsion_forces, wall_repulsion_forces
 from ..geometry import SlitCell
 from ..hydro.lubrication import lubrication_correction
-from ..hydro.linalg import partitioned_solve, spd_inverse
+from ..hydro.linalg import check_memory, partitioned_solve, spd_inverse
 from ..hydro.mobility import mobility_matrix
 from ..scene import Scene
 from ..walls.lubrication import wall_correction
@@ -228,6 +228,9 @@ class Model:
         self.cell = None if w is None else SlitCell(float(w.height), float(w.period))
         self.walls = walls if walls is not None or w is None else build_walls(w)
         self.plan = make_plan(scene, route=route, walls=self.walls)
+        check_memory(self.plan.est_bytes, f"this scene ({self.plan.n_unknowns} sphere unknowns"
+                     + (f", {self.walls.n_patches} wall patches)" if self.walls is not None else ")"),
+                     "use fewer spheres, or coarser or fewer patches ([walls] patch_size, patch_growth, half_width)")
         self.dofs = self.plan.dofs
         s = scene.spheres
         self.radii = np.array(s.radii, dtype=float)

@@ -35,6 +35,7 @@ from . import cache
 from ..dofs import DofMap
 from ..errors import MeshError
 from ..geometry import SlitCell
+from ..hydro.linalg import dense_guard
 from .tail import add_patch_patch_tail, add_sphere_patch_tail, add_sphere_sphere_tail, tail_tensor
 from .mesh import PatchMesh, graded_edges, strip_mesh
 
@@ -93,15 +94,19 @@ class PatchSystem:
 
     def __init__(self, W: np.ndarray | None, B: np.ndarray, factors=None):
         self.B = B
+        n = B.shape[0]
+        self.guard = lambda: dense_guard(n)  # one BLAS thread for large patch systems (no crash)
         if factors is None:
-            try:
-                factors = ("chol", sla.cholesky(W, lower=False, check_finite=False))
-            except np.linalg.LinAlgError:
-                K = np.block([[W, B], [B.T, np.zeros((B.shape[1],) * 2)]])
-                factors = ("lu",) + sla.lu_factor(K, overwrite_a=True, check_finite=False)
+            with self.guard():
+                try:
+                    factors = ("chol", sla.cholesky(W, lower=False, check_finite=False))
+                except np.linalg.LinAlgError:
+                    K = np.block([[W, B], [B.T, np.zeros((B.shape[1],) * 2)]])
+                    factors = ("lu",) + sla.lu_factor(K, overwrite_a=True, check_finite=False)
         self.factors = factors
         if factors[0] == "chol":
-            self.Z = sla.solve_triangular(factors[1], B, trans="T", check_finite=False)
+            with self.guard():
+                self.Z = sla.solve_triangular(factors[1], B, trans="T", check_finite=False)
             self.S = sla.cho_factor(self.Z.T @ self.Z)
 
     @property
@@ -111,11 +116,13 @@ class PatchSystem:
     def eliminate(self, Gp: np.ndarray, Bs: np.ndarray) -> np.ndarray:
         """``[Gp Bs] K^-1 [Gp Bs]^T`` (ns, ns) for couplings Gp (ns, np) and constraint rows Bs."""
         if self.method == "chol":
-            Y = sla.solve_triangular(self.factors[1], Gp.T, trans="T", check_finite=False)
+            with self.guard():
+                Y = sla.solve_triangular(self.factors[1], Gp.T, trans="T", check_finite=False)
             D = Y.T @ self.Z - Bs
             return Y.T @ Y - D @ sla.cho_solve(self.S, D.T)
         G = np.hstack([Gp, Bs])
-        return G @ sla.lu_solve(self.factors[1:], G.T, check_finite=False)
+        with self.guard():
+            return G @ sla.lu_solve(self.factors[1:], G.T, check_finite=False)
 
     def solve(self, b: np.ndarray, c: np.ndarray) -> np.ndarray:
         """The patch part x of the solution of ``W x + B lam = b, B^T x = c``."""
@@ -126,10 +133,12 @@ class PatchSystem:
                 return sla.solve_triangular(U, sla.solve_triangular(U, v, trans="T", check_finite=False),
                                             check_finite=False)
 
-            wb = winv(b)
-            lam = sla.cho_solve(self.S, self.B.T @ wb - c)
-            return wb - winv(self.B @ lam)
-        return sla.lu_solve(self.factors[1:], np.concatenate([b, c]), check_finite=False)[:len(b)]
+            with self.guard():
+                wb = winv(b)
+                lam = sla.cho_solve(self.S, self.B.T @ wb - c)
+                return wb - winv(self.B @ lam)
+        with self.guard():
+            return sla.lu_solve(self.factors[1:], np.concatenate([b, c]), check_finite=False)[:len(b)]
 
 
 @dataclass(frozen=True, eq=False)
@@ -424,7 +433,8 @@ def wall_corrected_mobility(positions: np.ndarray, radii: np.ndarray, dofs: DofM
     Meff = Mss - system.eliminate(Msp, _translation_rows(dofs, comps))
     Meff = 0.5 * (Meff + Meff.T)
     try:
-        np.linalg.cholesky(Meff)
+        with dense_guard(Meff.shape[0]):
+            np.linalg.cholesky(Meff)
     except np.linalg.LinAlgError:
         from ..errors import SolverError
 
