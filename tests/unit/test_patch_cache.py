@@ -1,6 +1,7 @@
 """The on-disk cache of factored patch systems (wallsd.diskcache, used by wallsd.slit)."""
 
 import numpy as np
+import pytest
 
 from wallsd.dofs import DofMap
 from wallsd.walls.slit import graded_walls, wall_corrected_mobility
@@ -155,39 +156,98 @@ def test_mirror_reduction_rows_equal_the_even_mode_projection():
     assert np.allclose(half[:, cols] * scale, ref, rtol=1e-13, atol=1e-15 * np.abs(ref).max())
 
 
-def test_factorisation_guard_decision_and_effect(monkeypatch):
-    """Dense factorisations of SAFE_DENSE_N unknowns or more run with one BLAS thread (the
-    threaded OpenBLAS of the wheels crashes in a Cholesky of ~16,500 unknowns on this machine);
-    the decision, and that the limit is in force inside the guard (a unit test, not a 3 GB matrix)."""
-    from threadpoolctl import threadpool_info
-
+def test_large_factorisations_are_tiled_and_give_the_same_factor(monkeypatch):
+    """Dense Cholesky factorisations of SAFE_DENSE_N unknowns or more are done in tiles (the
+    wheels' OpenBLAS segfaults in one potrf of ~15,000 unknowns on this machine; measured
+    2026-12-18). The decision, and the tiled factor against LAPACK's on small matrices with small
+    tiles (a unit test, not a 2 GB matrix; the large case is the slow test below)."""
     from wallsd.hydro import linalg
+    from wallsd.walls.slit import PatchSystem
 
-    assert linalg.blas_threads_for(linalg.SAFE_DENSE_N - 1) is None
-    assert linalg.blas_threads_for(linalg.SAFE_DENSE_N) == 1
-    assert linalg.SAFE_DENSE_N < 16500
-    monkeypatch.setenv("WALLSD_SAFE_DENSE_N", "40")
-    assert linalg.blas_threads_for(40) == 1 and linalg.blas_threads_for(39) is None
-    blas = [d for d in threadpool_info() if d["user_api"] == "blas"]
-    with linalg.dense_guard(50):
-        assert all(d["num_threads"] == 1 for d in threadpool_info() if d["user_api"] == "blas")
-    assert [d["num_threads"] for d in threadpool_info() if d["user_api"] == "blas"] == [d["num_threads"] for d in blas]
-    # the guarded routes give the same numbers
+    assert not linalg.tiled_for(linalg.SAFE_DENSE_N - 1) and linalg.tiled_for(linalg.SAFE_DENSE_N)
+    assert linalg.SAFE_DENSE_N < 14000 and linalg.TILE < 14000  # 14,000 worked, 15,250 crashed
     rng = np.random.default_rng(0)
+    for n, tile in ((60, 16), (61, 7), (50, 50), (40, 64)):
+        A = rng.normal(size=(n, n))
+        A = A @ A.T + n * np.eye(n)
+        U = linalg.cholesky_upper(A, tile=tile)
+        assert np.allclose(U, np.linalg.cholesky(A).T, rtol=1e-12, atol=1e-12)
+        assert np.array_equal(U, np.triu(U))
+    bad = -np.eye(30)
+    import pytest
+
+    with pytest.raises(np.linalg.LinAlgError):
+        linalg.cholesky_upper(bad, tile=8)
+    # the tiled routes through the solver give the same numbers
+    monkeypatch.setenv("WALLSD_SAFE_DENSE_N", "40")
+    monkeypatch.setattr(linalg, "TILE", 16)
+    assert linalg.tiled_for(40) and not linalg.tiled_for(39)
+    P, Q = rng.normal(size=(60, 50)), rng.normal(size=(50, 45))
+    assert np.allclose(linalg.matmul(P, Q), P @ Q, rtol=1e-13, atol=1e-13)  # tiled: all dimensions >= 40
     A = rng.normal(size=(60, 60))
     A = A @ A.T + 60 * np.eye(60)
     assert np.allclose(linalg.spd_inverse(A, "A") @ A, np.eye(60), atol=1e-12)
+    known = np.zeros(60, bool)
+    known[::3] = True
+    x0, y0 = rng.normal(size=60), rng.normal(size=60)
+    x, y, diag = linalg.partitioned_solve(A, known, x0, y0, "A")
+    assert np.allclose(A @ x, y, atol=1e-10) and np.allclose(x[known], x0[known]) and diag["residual"] < 1e-12
     W = A[:48, :48]
     B = np.zeros((48, 3))
     for c in range(3):
         B[c::3, c] = 1.0
-    from wallsd.walls.slit import PatchSystem
-
     ps = PatchSystem(W, B)
     b, c = rng.normal(size=48), np.zeros(3)
-    x = ps.solve(b, c)
     K = np.block([[W, B], [B.T, np.zeros((3, 3))]])
-    assert np.allclose(x, np.linalg.solve(K, np.r_[b, c])[:48], rtol=1e-11, atol=1e-12)
+    assert np.allclose(ps.solve(b, c), np.linalg.solve(K, np.r_[b, c])[:48], rtol=1e-11, atol=1e-12)
+
+
+def test_patch_block_that_is_not_positive_definite_and_large_is_refused(monkeypatch):
+    """The LU fallback is not used at sizes where this machine's LAPACK is unsafe: a clear error."""
+    import pytest
+
+    from wallsd.errors import SolverError
+    from wallsd.hydro import linalg
+    from wallsd.walls.slit import PatchSystem
+
+    monkeypatch.setenv("WALLSD_SAFE_DENSE_N", "20")
+    B = np.zeros((24, 3))
+    for c in range(3):
+        B[c::3, c] = 1.0
+    with pytest.raises(SolverError, match="not positive definite and too large for the LU fallback"):
+        PatchSystem(-np.eye(24), B)
+    assert linalg.tiled_for(24)
+
+
+@pytest.mark.slow
+def test_a_cholesky_of_16500_unknowns_does_not_crash():
+    """The case that killed the process (segmentation fault in potrf; a product of the same size
+    crashes too), in a subprocess: the tiled factorisation, the tiled product and the tiled inverse
+    finish, and are right (checked on random vectors). A few minutes."""
+    import subprocess
+    import sys
+    import textwrap
+
+    code = textwrap.dedent("""
+        import numpy as np
+        from wallsd.hydro.linalg import cholesky_upper, matmul, spd_inverse
+        n = 16500
+        rng = np.random.default_rng(0)
+        R = rng.standard_normal((n, n)) / np.sqrt(n)
+        A = matmul(R, R.T)  # a plain R @ R.T of this size crashes
+        del R
+        A[np.diag_indices(n)] += 1.0
+        U = cholesky_upper(A)
+        v = rng.standard_normal(n)
+        Av = A @ v
+        e1 = float(np.abs(U.T @ (U @ v) - Av).max() / np.abs(Av).max())
+        del U
+        e2 = float(np.abs(spd_inverse(A, "A") @ Av - v).max() / np.abs(v).max())
+        print(max(e1, e2))
+    """)
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=1200)
+    assert p.returncode == 0, p.stderr[-2000:]
+    assert float(p.stdout.strip().splitlines()[-1]) < 1e-12
 
 
 def test_a_system_too_large_for_memory_is_refused_before_work(monkeypatch):

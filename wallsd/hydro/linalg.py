@@ -8,12 +8,14 @@ LAPACK's reciprocal condition estimate are reported, and a solve whose residual 
 
 Two guards keep a large problem from crashing the process:
 
-* `dense_guard`: the threaded OpenBLAS of the current numpy/scipy wheels segfaults in a dense
-  Cholesky of about 16,500 unknowns or more on a 2-core machine (a bare
-  ``numpy.linalg.cholesky`` of a random SPD 19,440 x 19,440 matrix kills the process; with one
-  thread it works). Factorisations and triangular solves of `SAFE_DENSE_N` unknowns or more
-  therefore run with the BLAS limited to one thread (threadpoolctl); below it, as fast as the
-  BLAS goes. ``WALLSD_SAFE_DENSE_N`` overrides the size.
+* `cholesky_upper`, `matmul`: the OpenBLAS of the current numpy/scipy wheels segfaults on this
+  2-core machine in level-3 calls whose dimensions are all large: a Cholesky (potrf) or a
+  product (gemm, m = n = k) of about 15,000 or more (measured 2026-12-18: 14,000 works, 15,250 and
+  16,500 crash; products with one dimension <= 4,096 and triangular solves with 4,096 right-hand
+  sides of 16,500 work; limiting the BLAS to one thread at run time does not help, only
+  ``OPENBLAS_NUM_THREADS=1`` before the import does). Factorisations and products of
+  `SAFE_DENSE_N` or more are therefore done in tiles of `TILE` (the same arithmetic; no call
+  has all its dimensions larger than a tile). ``WALLSD_SAFE_DENSE_N`` overrides the size.
 * `check_memory`: a problem whose dense matrices would not fit in the memory available is
   refused before any heavy work, with what it needs and what to change.
 """
@@ -21,43 +23,71 @@ Two guards keep a large problem from crashing the process:
 from __future__ import annotations
 
 import os
-from contextlib import contextmanager
 
 import numpy as np
 import scipy.linalg as sla
 
 from ..errors import SceneError, SolverError
 
-__all__ = ["RESIDUAL_TOL", "SAFE_DENSE_N", "spd_inverse", "partitioned_solve", "dense_guard", "blas_threads_for",
+__all__ = ["RESIDUAL_TOL", "SAFE_DENSE_N", "TILE", "spd_inverse", "partitioned_solve", "cholesky_upper", "tiled_for",
            "check_memory", "available_memory"]
 
 #: Relative residual above which a solve is rejected.
 RESIDUAL_TOL = 1e-8
 
-#: Dense factorisations of this many unknowns or more run with one BLAS thread (module
-#: docstring; the crash was seen from about 16,500; this leaves a margin).
+#: Dense factorisations of this many unknowns or more are tiled (module docstring; the crash
+#: was seen from 15,250 unknowns; 14,000 worked).
 SAFE_DENSE_N = 12000
+#: Tile size of the tiled factorisation.
+TILE = 4096
 
 
-def blas_threads_for(n: int) -> int | None:
-    """The BLAS thread limit for a dense factorisation of ``n`` unknowns: 1 at or above
-    `SAFE_DENSE_N` (or ``$WALLSD_SAFE_DENSE_N``), None (no limit) below."""
+def tiled_for(n: int) -> bool:
+    """Whether a dense factorisation of ``n`` unknowns is tiled: at or above `SAFE_DENSE_N` (or
+    ``$WALLSD_SAFE_DENSE_N``)."""
     env = os.environ.get("WALLSD_SAFE_DENSE_N")
     limit = int(env) if env and env.strip().isdigit() else SAFE_DENSE_N
-    return 1 if int(n) >= limit else None
+    return int(n) >= limit
 
 
-@contextmanager
-def dense_guard(n: int):
-    """Run the block with the BLAS limited as `blas_threads_for` says for ``n`` unknowns."""
-    threads = blas_threads_for(n)
-    if threads is None:
-        yield
-        return
-    from threadpoolctl import threadpool_limits
+def matmul(A: np.ndarray, B: np.ndarray) -> np.ndarray:
+    """``A @ B``, in row tiles of `TILE` when all three dimensions reach `SAFE_DENSE_N`."""
+    m, k = A.shape
+    n = B.shape[1]
+    if not (tiled_for(m) and tiled_for(k) and tiled_for(n)):
+        return A @ B
+    out = np.empty((m, n))
+    for i0 in range(0, m, TILE):
+        out[i0:i0 + TILE] = A[i0:i0 + TILE] @ B
+    return out
 
-    with threadpool_limits(limits=threads, user_api="blas"):
-        yield
+
+def cholesky_upper(A: np.ndarray, *, tile: int | None = None) -> np.ndarray:
+    """The upper Cholesky factor U (``A = U^T U``) of a symmetric positive definite A, (n, n).
+    Raises numpy.linalg.LinAlgError when A is not positive definite. Large matrices
+    (`tiled_for`) are factored tile by tile so that no LAPACK call exceeds `TILE` unknowns."""
+    n = A.shape[0]
+    if not tiled_for(n) and tile is None:
+        return sla.cholesky(A, lower=False, check_finite=False)
+    nb = int(tile or TILE)
+    U = np.array(A, dtype=float, order="F")
+    for k0 in range(0, n, nb):
+        k1 = min(k0 + nb, n)
+        c, info = sla.lapack.dpotrf(U[k0:k1, k0:k1], lower=False, clean=True)
+        if info != 0:
+            raise np.linalg.LinAlgError(f"matrix not positive definite (tile at row {k0}, info {info})")
+        U[k0:k1, k0:k1] = c
+        U[k1:, k0:k1] = 0.0
+        if k1 == n:
+            break
+        U[k0:k1, k1:] = sla.solve_triangular(c, U[k0:k1, k1:], trans="T", check_finite=False)
+        for j0 in range(k1, n, nb):  # trailing update of the upper tiles: A_ij -= U_ki^T U_kj
+            j1 = min(j0 + nb, n)
+            Xj = U[k0:k1, j0:j1]
+            for i0 in range(k1, j1, nb):
+                i1 = min(i0 + nb, n)
+                U[i0:i1, j0:j1] -= U[k0:k1, i0:i1].T @ Xj
+    return U
 
 
 def available_memory() -> int | None:
@@ -86,8 +116,9 @@ def check_memory(nbytes: float, what: str, advice: str, *, fraction: float = 0.8
 
 def _factor_spd(A: np.ndarray, what: str):
     try:
-        with dense_guard(A.shape[0]):
-            c = sla.cho_factor(A, lower=False, check_finite=True)
+        if not np.all(np.isfinite(A)):
+            raise ValueError("array must not contain infs or NaNs")
+        c = (cholesky_upper(A), False)
     except np.linalg.LinAlgError:
         raise SolverError(
             f"{what} is not positive definite (Cholesky failed, size {A.shape[0]}); the "
@@ -101,15 +132,26 @@ def _factor_spd(A: np.ndarray, what: str):
 def spd_inverse(A: np.ndarray, what: str) -> np.ndarray:
     """Inverse of a symmetric positive definite matrix by LAPACK potrf + potri (n^3 flops),
     returned symmetric. Raises SolverError if A is not positive definite."""
-    with dense_guard(A.shape[0]):
-        c, info = sla.lapack.dpotrf(A, lower=False, clean=False)
+    n = A.shape[0]
+    if tiled_for(n):  # large: the tiled factor, then A^-1 by column tiles (no large potrf, potri, gemm)
+        try:
+            U = cholesky_upper(A)
+        except np.linalg.LinAlgError:
+            raise SolverError(f"{what} is not positive definite (Cholesky failed, size {n}); the "
+                              "configuration is probably unphysical (overlapping or touching spheres)") from None
+        inv = np.empty((n, n))
+        for j0 in range(0, n, TILE):
+            E = np.zeros((n, min(TILE, n - j0)))
+            E[np.arange(j0, j0 + E.shape[1]), np.arange(E.shape[1])] = 1.0
+            inv[:, j0:j0 + E.shape[1]] = sla.cho_solve((U, False), E, check_finite=False)
+        return 0.5 * (inv + inv.T)
+    c, info = sla.lapack.dpotrf(A, lower=False, clean=False)
     if info != 0:
         raise SolverError(
             f"{what} is not positive definite (Cholesky failed at row {info}, size {A.shape[0]}); the "
             "configuration is probably unphysical (overlapping or touching spheres)"
         )
-    with dense_guard(A.shape[0]):
-        inv, info = sla.lapack.dpotri(c, lower=False)
+    inv, info = sla.lapack.dpotri(c, lower=False)
     if info != 0:
         raise SolverError(f"{what}: inversion failed (LAPACK dpotri info {info})")
     upper = np.triu(inv)

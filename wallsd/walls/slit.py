@@ -33,9 +33,9 @@ import scipy.linalg as sla
 from .._kernels.slit import assemble_patch_patch, assemble_sphere_patch, assemble_sphere_sphere
 from . import cache
 from ..dofs import DofMap
-from ..errors import MeshError
+from ..errors import MeshError, SolverError
 from ..geometry import SlitCell
-from ..hydro.linalg import dense_guard
+from ..hydro.linalg import cholesky_upper, matmul, tiled_for
 from .tail import add_patch_patch_tail, add_sphere_patch_tail, add_sphere_sphere_tail, tail_tensor
 from .mesh import PatchMesh, graded_edges, strip_mesh
 
@@ -94,19 +94,20 @@ class PatchSystem:
 
     def __init__(self, W: np.ndarray | None, B: np.ndarray, factors=None):
         self.B = B
-        n = B.shape[0]
-        self.guard = lambda: dense_guard(n)  # one BLAS thread for large patch systems (no crash)
         if factors is None:
-            with self.guard():
-                try:
-                    factors = ("chol", sla.cholesky(W, lower=False, check_finite=False))
-                except np.linalg.LinAlgError:
-                    K = np.block([[W, B], [B.T, np.zeros((B.shape[1],) * 2)]])
-                    factors = ("lu",) + sla.lu_factor(K, overwrite_a=True, check_finite=False)
+            try:
+                factors = ("chol", cholesky_upper(W))  # tiled when large (no crash, wallsd.hydro.linalg)
+            except np.linalg.LinAlgError:
+                if tiled_for(W.shape[0]):
+                    raise SolverError(
+                        f"the patch block ({W.shape[0]} unknowns) is not positive definite and too large for the "
+                        "LU fallback on this machine's LAPACK; check the wall meshes (degenerate or overlapping "
+                        "patches) or use generated meshes") from None
+                K = np.block([[W, B], [B.T, np.zeros((B.shape[1],) * 2)]])
+                factors = ("lu",) + sla.lu_factor(K, overwrite_a=True, check_finite=False)
         self.factors = factors
         if factors[0] == "chol":
-            with self.guard():
-                self.Z = sla.solve_triangular(factors[1], B, trans="T", check_finite=False)
+            self.Z = sla.solve_triangular(factors[1], B, trans="T", check_finite=False)
             self.S = sla.cho_factor(self.Z.T @ self.Z)
 
     @property
@@ -116,13 +117,11 @@ class PatchSystem:
     def eliminate(self, Gp: np.ndarray, Bs: np.ndarray) -> np.ndarray:
         """``[Gp Bs] K^-1 [Gp Bs]^T`` (ns, ns) for couplings Gp (ns, np) and constraint rows Bs."""
         if self.method == "chol":
-            with self.guard():
-                Y = sla.solve_triangular(self.factors[1], Gp.T, trans="T", check_finite=False)
+            Y = sla.solve_triangular(self.factors[1], Gp.T, trans="T", check_finite=False)
             D = Y.T @ self.Z - Bs
-            return Y.T @ Y - D @ sla.cho_solve(self.S, D.T)
+            return matmul(Y.T, Y) - D @ sla.cho_solve(self.S, D.T)
         G = np.hstack([Gp, Bs])
-        with self.guard():
-            return G @ sla.lu_solve(self.factors[1:], G.T, check_finite=False)
+        return G @ sla.lu_solve(self.factors[1:], G.T, check_finite=False)
 
     def solve(self, b: np.ndarray, c: np.ndarray) -> np.ndarray:
         """The patch part x of the solution of ``W x + B lam = b, B^T x = c``."""
@@ -133,12 +132,10 @@ class PatchSystem:
                 return sla.solve_triangular(U, sla.solve_triangular(U, v, trans="T", check_finite=False),
                                             check_finite=False)
 
-            with self.guard():
-                wb = winv(b)
-                lam = sla.cho_solve(self.S, self.B.T @ wb - c)
-                return wb - winv(self.B @ lam)
-        with self.guard():
-            return sla.lu_solve(self.factors[1:], np.concatenate([b, c]), check_finite=False)[:len(b)]
+            wb = winv(b)
+            lam = sla.cho_solve(self.S, self.B.T @ wb - c)
+            return wb - winv(self.B @ lam)
+        return sla.lu_solve(self.factors[1:], np.concatenate([b, c]), check_finite=False)[:len(b)]
 
 
 @dataclass(frozen=True, eq=False)
@@ -433,11 +430,8 @@ def wall_corrected_mobility(positions: np.ndarray, radii: np.ndarray, dofs: DofM
     Meff = Mss - system.eliminate(Msp, _translation_rows(dofs, comps))
     Meff = 0.5 * (Meff + Meff.T)
     try:
-        with dense_guard(Meff.shape[0]):
-            np.linalg.cholesky(Meff)
+        cholesky_upper(Meff)
     except np.linalg.LinAlgError:
-        from ..errors import SolverError
-
         raise SolverError(
             "the wall-corrected mobility is not positive definite: the wall discretisation is not "
             f"consistent for this configuration ({walls.n_patches} patches, images |n| <= {walls.images}); "
