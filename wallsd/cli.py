@@ -12,9 +12,9 @@ replaced silently: pass ``--overwrite`` (or ``--resume`` to continue it).
 
 Exit codes (`EXIT_CODES`): 0 success; 1 a sweep finished with failed members; 2 bad input
 (scene, mesh, options, an existing output file; also an overlap in the input configuration);
-3 the computation failed (a solver failure, or an overlap the integrator could not avoid during
-a run: the file keeps every frame written); 130 interrupted (Ctrl-C): every frame written and
-the last checkpoint are kept, ``--resume`` continues.
+3 the computation failed during a run (a solver failure, an overlap the integrator could not
+avoid, a sphere leaving the cell: the file keeps every frame written); 130 interrupted (Ctrl-C):
+every frame written and the last checkpoint are kept, ``--resume`` continues.
 """
 
 from __future__ import annotations
@@ -26,11 +26,12 @@ import sys
 import time
 from pathlib import Path
 
-from .errors import OverlapError, SceneError, SolverError, WallsdError
+from .errors import SceneError, SolverError, WallsdError
 
 #: The exit codes of `main` and what each means.
 EXIT_CODES = {0: "success", 1: "a sweep finished with failed members", 2: "bad input",
-              3: "the computation failed (solver failure, or an overlap during a run)", 130: "interrupted (Ctrl-C)"}
+              3: "the computation failed (solver failure, or an overlap or a sphere leaving the cell during a run)",
+              130: "interrupted (Ctrl-C)"}
 
 
 class RunFailed(WallsdError):
@@ -112,7 +113,7 @@ def _cmd_run(args) -> int:
         print(f"\nwallsd: interrupted at step {sim.state.step} (t = {sim.state.time:.6g}); {_kept(out)}; "
               f"continue with: {_resume_hint(args, out)}", file=sys.stderr)
         return 130
-    except OverlapError as exc:
+    except WallsdError as exc:  # an overlap the integrator cannot avoid, a solver failure, a sphere leaving the cell
         raise RunFailed(f"the run stopped at step {sim.state.step} (t = {sim.state.time:.6g}): {exc}; "
                         f"{_kept(out)}") from None
     if not args.quiet:
