@@ -6,7 +6,7 @@ every solve (set force, `wallsd.solve`); with spheres the suspension is more vis
 moves slower, U/dU0 = 1/eta_r at each instant. As in the seed's classic runs a weak repulsion
 (F0 = 0.01, tau = 227: a range of about a/227) keeps the gaps open: without it lubrication alone
 lets two spheres squeeze to the gap floor and the run stops with an OverlapError (at t ~ 75 for
-this start). 25 spheres to t = 200: about 15 s here (benchmarks/examples_full.py);
+this start). 25 spheres to t = 200: about 10 s here (benchmarks/examples_full.py);
 ``smoke=True``: 9 spheres, a few steps.
 """
 

@@ -63,7 +63,7 @@ def test_example_05(tmp_path):
 @pytest.mark.slow
 def test_every_example_runs_in_full(tmp_path):
     """Before a release: every example's full run (``main(smoke=False)``) ends without error
-    (benchmarks/examples_full.py; about 10 minutes here, see docs/accuracy-and-speed.md)."""
+    (benchmarks/examples_full.py; about 4 minutes here, see docs/accuracy-and-speed.md)."""
     import importlib.util as _u
 
     spec = _u.spec_from_file_location("examples_full", EX.parent / "benchmarks" / "examples_full.py")

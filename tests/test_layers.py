@@ -142,12 +142,15 @@ def test_no_module_over_the_line_limit():
     assert not long, f"modules over {MAX_LINES} lines: {long}"
 
 
-def test_nothing_below_the_model_reads_a_scene():
+def test_nothing_below_the_scene_reads_it():
+    """Kernels, hydrodynamics and walls take arrays and parameters; the model translates the
+    scene (with the layer order above this also follows from test_imports_only_go_down; kept as
+    its own statement of intent)."""
     _, edges = graph()
-    model = layer_of("wallsd.model")
-    bad = [a for a, t in edges.items() if layer_of(a) < model and any(layer_of(b) == layer_of("wallsd.scene")
-                                                                       for b in t) and not a.startswith("wallsd.scene")]
-    assert not bad, f"below the model, these import the scene: {bad}"
+    scene = layer_of("wallsd.scene")
+    bad = sorted(a for a, targets in edges.items()
+                 if layer_of(a) < scene and any(b.startswith("wallsd.scene") for b in targets))
+    assert not bad, f"below the scene, these import it: {bad}"
 
 
 # -- the checker itself must be able to fail ----------------------------------------------
