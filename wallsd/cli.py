@@ -155,10 +155,12 @@ def _cmd_plan(args) -> int:
 
 
 def _cmd_check(args) -> int:
-    from .dynamics.simulation import preflight
+    from .model.model import Model
 
     sc = _scene(args.scene, args.set)  # the scene's own checks (Scene validates on construction)
-    plan = preflight(sc).plan  # and those a run makes before its first step (plan, walls and meshes)
+    # and those a run makes before its first step: building its Model (plan, walls meshed and the
+    # patch-count limit, memory); nothing is factored
+    plan = Model(sc).plan
     print(f"{args.scene}: ok ({sc.n_spheres} spheres, {plan.problem} problem, {plan.n_unknowns} unknowns)")
     return 0
 

@@ -262,7 +262,8 @@ def test_render_frame_png(runs, tmp_path, offscreen):
 
 
 def test_render_walls_speed_and_clusters(runs, tmp_path, offscreen):
-    from wallsd.render import _PALETTE, WALL_COLOR, _viridis_values, render_frames
+    from wallsd.render import WALL_COLOR, render_frames
+    from wallsd.render.frames import _PALETTE, _viridis_values
 
     paths = render_frames(runs["slit"], tmp_path / "s", frames=[0, -1], size=(200, 160))
     assert [p.name for p in paths] == ["slit_00000.png", "slit_00002.png"]
@@ -321,7 +322,8 @@ def _long_run(src, dst, T):
 
 
 def test_default_frames_few(runs, tmp_path, offscreen):
-    from wallsd.render import _selected_frames, default_frames, frame_list, main_render, parse_frames
+    from wallsd.render import default_frames, frame_list, main_render, parse_frames
+    from wallsd.render.frames import _selected_frames
 
     assert default_frames(100) == [0, 25, 50, 74, 99]
     assert default_frames(2519) == [0, 630, 1259, 1889, 2518]
@@ -387,7 +389,8 @@ def test_periodic_images():
 
 
 def _pixel_map(run_path, w, h, **kw):
-    from wallsd.render import _camera, _view_box, world_to_pixel
+    from wallsd.render import world_to_pixel
+    from wallsd.render.frames import _camera, _view_box
 
     run = wvtk.read_run(run_path)
     cam = _camera(_view_box(run, [0]), w, h, **kw)

@@ -18,12 +18,11 @@ import numpy as np
 from ..analysis.rheology import observables as _rheology
 from ..errors import OverlapError
 from ..model.model import Model, Solution
-from ..scene import Scene
 from .integrate import State, make_integrator
 
 log = logging.getLogger(__name__)
 
-__all__ = ["Simulation", "Frame", "finished", "preflight", "STALL_FRACTION", "STALL_STEPS"]
+__all__ = ["Simulation", "Frame", "finished", "STALL_FRACTION", "STALL_STEPS"]
 
 #: A run whose adaptive steps stay below dt * STALL_FRACTION for STALL_STEPS steps in a row is
 #: stopped with an OverlapError (it would otherwise crawl at the gap floor).
@@ -37,14 +36,6 @@ def finished(run, time: float, step: int, target: int | None = None) -> bool:
     if run.duration is not None:
         return time >= run.duration * (1 - 1e-12)
     return step >= (run.steps if target is None else target)
-
-
-def preflight(scene: Scene) -> Model:
-    """Every check a run makes before its first step, without the heavy work: the scene is
-    validated on construction; building its `Model` makes the plan and meshes the walls (mesh
-    files read and checked, the patch-count limit applied; nothing is factored). ``wallsd check``
-    and `Simulation` both go through this. Returns the Model."""
-    return Model(scene)
 
 
 @dataclass(eq=False)
@@ -98,7 +89,7 @@ class Simulation:
 
     def __init__(self, model, writers=(), state: State | None = None, *, model_state: dict | None = None,
                  integrator=None):
-        self.model = model if isinstance(model, Model) else preflight(model)
+        self.model = model if isinstance(model, Model) else Model(model)
         self.scene = self.model.scene
         self.plan = self.model.plan
         self.writers = list(writers)
@@ -110,11 +101,6 @@ class Simulation:
         self.integrator = integrator or make_integrator(self.scene.run, self.model.radii, cell=self.model.cell,
                                                         fixed=self.model.fixed, advice=self._advice,
                                                         stats=self.stats)
-
-    @property
-    def far(self):
-        """The model's far-field cache (multiple time stepping)."""
-        return self.model.far
 
     @property
     def _advice(self) -> str:

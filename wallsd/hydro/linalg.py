@@ -115,18 +115,17 @@ def check_memory(nbytes: float, what: str, advice: str, *, fraction: float = 0.8
 
 
 def _factor_spd(A: np.ndarray, what: str):
+    """``(U, False)`` (the `scipy.linalg.cho_solve` layout) of SPD A, or a SolverError."""
+    if not np.all(np.isfinite(A)):
+        raise SolverError(f"{what} contains NaN or inf (array must not contain infs or NaNs); check the "
+                          "configuration")
     try:
-        if not np.all(np.isfinite(A)):
-            raise ValueError("array must not contain infs or NaNs")
-        c = (cholesky_upper(A), False)
+        return cholesky_upper(A), False
     except np.linalg.LinAlgError:
         raise SolverError(
             f"{what} is not positive definite (Cholesky failed, size {A.shape[0]}); the "
             "configuration is probably unphysical (overlapping or touching spheres)"
         ) from None
-    except ValueError as exc:
-        raise SolverError(f"{what} contains NaN or inf ({exc}); check the configuration") from None
-    return c
 
 
 def spd_inverse(A: np.ndarray, what: str) -> np.ndarray:

@@ -38,6 +38,7 @@ import h5py
 import numpy as np
 
 from .._version import __version__
+from ..errors import SceneError
 
 
 #: Per-frame rheology written between walls (`wallsd.analysis.rheology.observables`); the last three
@@ -118,8 +119,6 @@ class H5Writer:
         self.f = None  # opened at the first frame, i.e. after the first successful solve
         self._frames = None  # the frame datasets by name, once the file is open
         if not self.path.parent.exists():
-            from ..errors import SceneError
-
             raise SceneError(
                 f"[run] output: directory {str(self.path.parent)!r} does not exist; create it or "
                 "choose another output path"
@@ -228,8 +227,6 @@ class H5Writer:
 
 
 def _open_run_file(path):
-    from ..errors import SceneError
-
     try:
         f = h5py.File(path, "r", locking=False)
     except OSError as exc:
@@ -280,27 +277,34 @@ def read_state(path):
     return State(x, t, step, dt), {"far_ref": far}
 
 
+class ResumeRefused(SceneError):
+    """Why a run file cannot be continued: ``reason`` is "missing", "unreadable" or "other scene"."""
+
+    def __init__(self, message: str, reason: str):
+        super().__init__(message)
+        self.reason = reason
+
+
 def resume_point(path, scene):
     """The one resume rule (``wallsd run --resume`` and sweeps): the (State, model_state) from
-    which ``scene``'s run in ``path`` continues exactly. Raises SceneError saying why it cannot:
-    no such file, not a readable run file, or a file written by a different scene (only the name,
-    ``[run] steps``, ``duration`` and ``output`` may differ, `resume_key`)."""
-    from ..errors import SceneError
-
+    which ``scene``'s run in ``path`` continues exactly. Raises `ResumeRefused` saying why it
+    cannot: no such file, not a readable run file, or a file written by a different scene (only
+    the name, ``[run] steps``, ``duration`` and ``output`` may differ, `resume_key`)."""
     path = Path(path)
     if not path.is_file():
-        raise SceneError(f"--resume: output file {str(path)!r} does not exist; run without --resume first")
+        raise ResumeRefused(f"--resume: output file {str(path)!r} does not exist; run without --resume first",
+                            "missing")
     try:
         stored = read_scene_dict(path)
         state = read_state(path)
-    except SceneError:
-        raise
     except Exception as exc:  # truncated or foreign file
-        raise SceneError(f"{str(path)!r} is an unreadable run file ({type(exc).__name__}: {exc})") from None
+        msg = str(exc) if isinstance(exc, SceneError) else \
+            f"{str(path)!r} is an unreadable run file ({type(exc).__name__}: {exc})"
+        raise ResumeRefused(msg, "unreadable") from None
     if resume_key(stored) != resume_key(scene.to_dict()):
-        raise SceneError(
+        raise ResumeRefused(
             f"--resume: {str(path)!r} was written by a different scene; resume with the same scene (only "
-            "[run] steps, the output path and the name may change) or write to a new --output")
+            "[run] steps, the output path and the name may change) or write to a new --output", "other scene")
     return state
 
 

@@ -38,10 +38,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .._validate import array
-from ..dofs import components_to_tensor, tensor_to_components
+from ..dofs import DofMap, components_to_tensor, tensor_to_components
 from ..errors import OverlapError, SceneError, SolverError
 from ..forces import near_pairs, repulsion_forces, wall_repulsion_forces
-from ..geometry import SlitCell
+from ..geometry import SlitCell, minimum_image
 from ..hydro.lubrication import lubrication_correction
 from ..hydro.linalg import check_memory, partitioned_solve, spd_inverse
 from ..hydro.mobility import mobility_matrix
@@ -149,7 +149,7 @@ class FarFieldCache:
 
     def __init__(self, refresh: float = 0.0, period: float | None = None):
         self.refresh = float(refresh)
-        self.cell = SlitCell(1.0, period)  # only its minimum image in x is used
+        self.period = period
         self.builds = 0
         self.calls = 0
         self.reference = None
@@ -159,7 +159,8 @@ class FarFieldCache:
     def stale(self, positions) -> bool:
         if self.reference is None or self.refresh <= 0 or self.reference.shape != np.shape(positions):
             return True
-        d = self.cell.minimum_image(np.asarray(positions) - self.reference)
+        d = np.asarray(positions) - self.reference
+        d[:, 0] = minimum_image(d[:, 0], self.period)
         d -= d.mean(axis=0)
         return float(np.sqrt((d * d).sum(axis=1)).max()) > self.refresh
 
@@ -279,12 +280,7 @@ class Model:
                                "needs positive gaps")
         if self.cell is not None:
             self.cell.check_spheres(x, self.radii, error=OverlapError)
-            zc = float(self.scene.walls.near_half_width)
-            zr = np.abs(x[:, 2]) + self.radii
-            if (zr > zc - float(self.radii.max())).any():
-                k = int(np.argmax(zr))
-                raise SceneError(f"sphere {k} reaches |z| + a = {zr[k]:.6g}, beyond the wall near region |z| <= {zc:g} "
-                                 "(less one radius); enlarge [walls] half_width")
+            self.scene.walls.check_near_region(x, self.radii)
         return x
 
     # -- matrices ----------------------------------------------------------------------------
@@ -453,8 +449,6 @@ class Model:
         coupling and a solve with the full, not mirror-halved, patch system)."""
         if self.walls is None:
             raise SceneError("wall_patch_forces: the scene has no [walls]")
-        from ..dofs import DofMap
-
         d = DofMap(self.n_spheres, self.plan.level, "none")
         S = -tensor_to_components(solution.stresslets) if solution.stresslets is not None else None
         P = d.pack(solution.forces, solution.torques, S)

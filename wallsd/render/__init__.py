@@ -30,8 +30,8 @@ Command-line entry points (wired into ``wallsd`` by `wallsd.cli`): `add_render_a
 from __future__ import annotations
 
 from .cli import add_render_arguments, add_vtk_arguments, cli_render, cli_vtk, frame_list, main_render, main_vtk, parse_frames
-from .frames import (COLOR_BY, SPHERE_COLOR, WALL_COLOR, _PALETTE, _camera, _selected_frames, _view_box, _viridis_values,
-                     default_frames, periodic_images, render_frames, render_movie, world_to_pixel)
+from .frames import (COLOR_BY, SPHERE_COLOR, WALL_COLOR, default_frames, periodic_images, render_frames, render_movie,
+                     world_to_pixel)
 from .offscreen import offscreen_problem
 from .plots import new_figure, plot_profile, plot_trace
 
@@ -39,6 +39,3 @@ __all__ = ["render_frames", "render_movie", "default_frames", "periodic_images",
            "plot_profile", "add_render_arguments", "cli_render", "main_render", "add_vtk_arguments", "cli_vtk",
            "main_vtk", "COLOR_BY", "SPHERE_COLOR", "WALL_COLOR", "world_to_pixel", "parse_frames", "frame_list",
            "new_figure"]
-
-#: private helpers the tests import from here; kept importable, not part of `__all__`
-_INTERNAL = (_PALETTE, _viridis_values, _selected_frames, _camera, _view_box)

@@ -41,12 +41,7 @@ class Scene:
             if self.walls.period <= 2 * amax:
                 raise SceneError(f"[walls] period {self.walls.period:g} <= 2 x the largest radius {amax:g}: a sphere "
                                  "would overlap its own periodic image; enlarge the period")
-            zc = self.walls.near_half_width
-            zr = np.abs(self.spheres.positions[:, 2]) + self.spheres.radii
-            if (zr > zc - 1.0 * amax).any():
-                i = int(np.argmax(zr))
-                raise SceneError(f"sphere {i} reaches |z| + a = {zr[i]:.6g}, beyond the wall near region |z| <= "
-                                 f"{zc:g} (less one radius); enlarge [walls] half_width or move the sphere")
+            self.walls.check_near_region(self.spheres.positions, self.spheres.radii)
             if not self.flow.is_zero:
                 raise SceneError("[flow] and [walls] both given: between walls the flow is made by the "
                                  "moving walls (Couette); remove [flow]")

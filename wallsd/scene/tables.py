@@ -412,6 +412,16 @@ class Walls:
         """(bottom, top) PatchMesh read from the mesh files, or None for generated meshes."""
         return getattr(self, "_meshes", None)
 
+    def check_near_region(self, positions, radii) -> None:
+        """SceneError naming the sphere that reaches beyond the walls' near region in z (less one
+        radius of the largest sphere): the far region carries no patches."""
+        zc = self.near_half_width
+        zr = np.abs(np.asarray(positions)[:, 2]) + radii
+        if (zr > zc - float(np.max(radii))).any():
+            i = int(np.argmax(zr))
+            raise SceneError(f"sphere {i} reaches |z| + a = {zr[i]:.6g}, beyond the wall near region |z| <= "
+                             f"{zc:g} (less one radius); enlarge [walls] half_width or move the sphere")
+
 
 SPHERE_KEYS = ("positions", "radii", "radius", "forces", "torques", "fixed", "velocities", "angular_velocities")
 

@@ -68,7 +68,7 @@ def file_status(scene, path) -> tuple[str, Any, str]:
     import h5py
 
     from ..dynamics.simulation import finished
-    from ..io.hdf5 import resume_point
+    from ..io.hdf5 import ResumeRefused, resume_point
 
     path = Path(path)
     if not path.exists():
@@ -78,9 +78,8 @@ def file_status(scene, path) -> tuple[str, Any, str]:
         with h5py.File(path, "r", locking=False) as f:
             steps = f["frames/step"]
             last = int(steps[steps.shape[0] - 1]) if steps.shape[0] else -1
-    except SceneError as exc:
-        why = ("the file was written by a different scene" if "different scene" in str(exc)
-               else f"unreadable run file ({exc})")
+    except ResumeRefused as exc:
+        why = "the file was written by a different scene" if exc.reason == "other scene" else f"unreadable run file ({exc})"
         return "restart", None, why
     except Exception as exc:  # unreadable, truncated or foreign file: run again
         return "restart", None, f"unreadable run file ({type(exc).__name__})"
