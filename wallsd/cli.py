@@ -38,6 +38,50 @@ class RunFailed(WallsdError):
     """A run stopped part way (exit 3): what happened and what the output file keeps."""
 
 
+class _StopOnInterrupt:
+    """A writer that turns Ctrl-C into a clean stop at the next step boundary.
+
+    The first SIGINT only sets a flag; the writer raises KeyboardInterrupt from its
+    ``checkpoint`` (after the run file's checkpoint of that step), so the interrupt cannot be lost
+    in a finalizer or land in the middle of a write. A second SIGINT interrupts at once (the
+    default handler is back), e.g. during a long start-up."""
+
+    def __init__(self):
+        self.requested = False
+        self._previous = None
+
+    def __enter__(self):
+        import signal
+        import threading
+
+        if threading.current_thread() is threading.main_thread():
+            self._previous = signal.signal(signal.SIGINT, self._handler)
+        return self
+
+    def __exit__(self, *exc):
+        import signal
+
+        if self._previous is not None:
+            signal.signal(signal.SIGINT, self._previous)
+            self._previous = None
+
+    def _handler(self, signum, frame):
+        import signal
+
+        self.requested = True
+        signal.signal(signal.SIGINT, self._previous or signal.default_int_handler)
+
+    def frame(self, frame) -> None:
+        pass
+
+    def checkpoint(self, state, model_state=None) -> None:
+        if self.requested:
+            raise KeyboardInterrupt
+
+    def close(self) -> None:
+        pass
+
+
 def _resume_hint(args, out: Path) -> str:
     cmd = ["wallsd", "run"] + ([str(args.scene)] if args.scene is not None else [])
     cmd += [f"--set {x}" for x in (args.set or [])]
@@ -105,10 +149,12 @@ def _cmd_run(args) -> int:
     writers = [H5Writer(out, sim.model, resume=state is not None)]
     if not args.quiet:
         writers.append(ProgressWriter(run.steps, duration=run.duration))
-    sim.writers = writers
+    stop = _StopOnInterrupt()
+    sim.writers = writers + [stop]  # last: the run file's checkpoint of the step is written first
     t0 = time.perf_counter()
     try:
-        final = sim.run()
+        with stop:
+            final = sim.run()
     except KeyboardInterrupt:
         print(f"\nwallsd: interrupted at step {sim.state.step} (t = {sim.state.time:.6g}); {_kept(out)}; "
               f"continue with: {_resume_hint(args, out)}", file=sys.stderr)
