@@ -98,19 +98,17 @@ def test_periodic_overlap_rejected():
         scene([[0.5, 4.0, 0.0], [L - 1.0, 4.0, 0.0]])
 
 
-def test_results_converge_with_image_count():
-    """Force neutrality removes the divergent part of the image sums. Without the tail the
-    remainder converges like M^-2; the analytic second-order tail (wallsd._slit_tail) is used once
-    the first omitted image is beyond twice the largest separation ((M+1) L > 2 r_max, here
-    M >= 6 for L = H = 8 a, Zc = 12 a), and then M = 6 and 8 agree much more closely."""
+def test_results_do_not_depend_on_the_image_count():
+    """The image sums are exact (minimum image + Gauss tail, wallsd.walls.images): summing 0, 2 or
+    5 images explicitly on each side before the tail gives the same velocities to 1e-10 and the
+    same wall force to 1e-8 (relative). Before issue 16 the truncated sums changed the velocities
+    by ~3e-4 between 2 and 8 images here."""
     pos = [[1.0, 2.0, 0.0], [3.4, 2.6, 0.0], [5.5, 5.1, 0.0]]
-    s = {M: wallsd.solve(scene(pos, walls={"images": M})) for M in (2, 4, 6, 8)}
-    from wallsd.model.build import build_walls
-    assert not build_walls(scene(pos, walls={"images": 4}).walls).tail_active
-    assert build_walls(scene(pos, walls={"images": 6}).walls).tail_active
-    d = {M: np.abs(s[M].velocities - s[8].velocities).max() for M in (2, 4, 6)}
-    assert d[6] < d[4] / 5 and d[4] < d[2] and d[2] < 3e-4
-    assert abs(s[6].wall_forces[1, 0] - s[8].wall_forces[1, 0]) < 2e-5 * abs(s[8].wall_forces[1, 0])
+    s = {M: wallsd.solve(scene(pos, walls={"images": M})) for M in (0, 2, 5)}
+    for M in (2, 5):
+        assert np.abs(s[M].velocities - s[0].velocities).max() < 1e-10
+        assert abs(s[M].wall_forces[1, 0] - s[0].wall_forces[1, 0]) < 1e-8 * abs(s[0].wall_forces[1, 0])
+
 
 def test_shipped_mesh_files_equal_generated_meshes(tmp_path):
     """meshes/couette_H14_L14_*.vtu (tools/make_meshes.py) read with meshio give the same

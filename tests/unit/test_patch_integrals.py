@@ -86,37 +86,3 @@ def test_point_force_rows_equal_dbb87_pair_block_with_point_source():
         pair_block_work(xa, aa, yv, 0.0, B, blk, e, EF, US, EL, ES)
         point_force_rows(xa, aa, yv, out)
         assert np.abs(out - blk[:, :3]).max() <= 1e-14 * np.abs(blk[:, :3]).max()
-
-
-def test_tail_fast_assembly_equals_per_pair_blocks():
-    """The image tail is assembled as a linear map of (1, r, <r r>, lap) read off
-    `_slit_tail._blocks`; it must equal `_blocks` evaluated pair by pair (unequal radii, full
-    and monolayer layouts, sphere-sphere and sphere-patch)."""
-    from wallsd.walls import tail as T
-
-    rng = np.random.default_rng(5)
-    C = T.tail_tensor(12.0, 2)
-    pos = rng.uniform(-4, 4, size=(4, 3))
-    rad = rng.uniform(0.4, 2.0, size=4)
-    rects = np.array([[0.0, 1.0, -0.5, 0.5], [1.0, 2.5, 0.5, 2.0]])
-    ys = np.array([0.0, 7.0])
-    for local in (np.arange(11), np.array([0, 1, 5, 6, 7, 8])):
-        m = len(local)
-        A = np.zeros((4 * m, 4 * m))
-        T.add_sphere_sphere_tail(C, pos, rad, local, A)
-        Bp = np.zeros((4 * m, 6))
-        T.add_sphere_patch_tail(C, pos, rad, local, rects, ys, Bp)
-        for a in range(4):
-            for b in range(4):
-                r = pos[a] - pos[b]
-                ref = T._blocks(C, r[None], np.outer(r, r)[None], np.array([(rad[a] ** 2 + rad[b] ** 2) / 6]))[0]
-                got = A[a * m:(a + 1) * m, b * m:(b + 1) * m]
-                assert np.allclose(got, ref[np.ix_(local, local)], rtol=1e-12, atol=1e-14 * np.abs(ref).max())
-            for q in range(2):
-                c = np.array([0.5 * (rects[q, 0] + rects[q, 1]), ys[q], 0.5 * (rects[q, 2] + rects[q, 3])])
-                r = pos[a] - c
-                rr = np.outer(r, r) + np.diag([(rects[q, 1] - rects[q, 0]) ** 2 / 12, 0.0,
-                                               (rects[q, 3] - rects[q, 2]) ** 2 / 12])
-                ref = T._blocks(C, r[None], rr[None], np.array([rad[a] ** 2 / 6]))[0][local, 0:3]
-                got = Bp[a * m:(a + 1) * m, 3 * q:3 * q + 3]
-                assert np.allclose(got, ref, rtol=1e-12, atol=1e-14 * np.abs(ref).max())

@@ -1,5 +1,6 @@
-"""Grand mobility of spheres and wall patches in an x-periodic cell: free-space Stokeslet with
-periodic images |n| <= M (see wallsd/slit.py for the formulation).
+"""Grand mobility of spheres and wall patches in an x-periodic cell: the regularised x-periodic
+free-space Stokeslet, summed exactly (the minimum image explicitly, the other images by the Gauss
+rule of `wallsd.walls.images`; see wallsd/walls/slit.py for the formulation).
 
 * sphere-sphere: DBB87 pair blocks summed over images (self images included);
 * sphere-patch: the DBB87 rows of the receiving sphere for a point force (source radius 0),
@@ -22,6 +23,8 @@ from .patches import galerkin_stokeslet
 
 PI = np.pi
 NEAR_SIZES = 4.0
+#: `wallsd.walls.images.Q_MAX` (the explicit window widens beyond it)
+QMAX = 4.0
 
 
 @njit(cache=True)
@@ -34,41 +37,108 @@ def _stokeslet(r, out):
 
 
 @njit(cache=True)
-def patch_patch_block(P, yP, Q, yQ, shift, gx, gw, out, Qs, r, t):
-    """Galerkin-averaged Stokeslet (3, 3): mean velocity over P due to a unit force spread over
-    Q shifted by ``shift`` in x. Qs (4,), r (3,), t (3, 3) are scratch."""
+def image_terms(dx, rho2, ext, L, images, nodes, weights, ts, ws):
+    """The images of a source seen from a target at x-separation ``dx`` (target - source),
+    transverse separation squared ``rho2`` and source extent ``ext``: ts (shifts of the source,
+    in periods) and ws (weights), term 0 the minimum image; explicit images |j| <= M on each side,
+    then the Gauss tail +-s_k (`wallsd.walls.images`). Returns (count, hsum, x0): the subtracted
+    divergent constants are c8 hsum diag(2, 1, 1), x0 the minimum-image separation."""
+    n0 = np.floor(dx / L + 0.5)
+    x0 = dx - n0 * L
+    reach = np.sqrt(x0 * x0 + rho2) + ext
+    M = max(images, int(np.ceil(reach / (L * QMAX))) - 1)
+    if M > nodes.shape[0] - 1:
+        M = nodes.shape[0] - 1
+    K = min(nodes.shape[1] - 1, int(np.ceil(4.0 + 1.75 * reach / ((M + 1) * L))))
+    ts[0] = n0
+    ws[0] = 1.0
+    c = 1
+    hsum = 0.0
+    for j in range(1, M + 1):
+        ts[c] = n0 + j
+        ts[c + 1] = n0 - j
+        ws[c] = 1.0
+        ws[c + 1] = 1.0
+        c += 2
+        hsum += 2.0 / (j * L)
+    for k in range(K):
+        s = nodes[M, K, k]
+        w = weights[M, K, k]
+        ts[c] = n0 + s
+        ts[c + 1] = n0 - s
+        ws[c] = w
+        ws[c + 1] = w
+        c += 2
+        hsum += 2.0 * w / (s * L)
+    return c, hsum, x0
+
+
+@njit(cache=True)
+def _regularise(out, hsum, gauge):
+    """U-F part of a summed block: minus the divergent constants c8 hsum diag(2, 1, 1), plus the
+    gauge constant gauge diag(2, 1, 1) (`wallsd.walls.images`)."""
+    c = gauge - hsum / (8.0 * PI)
+    out[0, 0] += 2.0 * c
+    out[1, 1] += c
+    out[2, 2] += c
+
+
+@njit(cache=True)
+def patch_patch_block(P, yP, Q, yQ, shift, rule_d, gx, gw, w, out, Qs, r, t):
+    """out (3, 3) += w times the Galerkin-averaged Stokeslet: mean velocity over P due to a unit
+    force spread over Q shifted by ``shift`` in x. ``rule_d`` < 0: closed form for coplanar pairs
+    closer than NEAR_SIZES patch sizes, 2 x 2 Gauss points per patch otherwise (the minimum
+    image); ``rule_d`` >= 0 (the other images): Gauss with 2, 4 or 6 points per direction for
+    rule_d beyond 4, 2 or below 2 patch sizes, the same for every image of the pair so that the
+    image series stays smooth. gx, gw (5, 7): the rules of `sphere_patch_rows`. Qs (4,), r (3,),
+    t (3, 3) scratch."""
     Qs[0] = Q[0] + shift
     Qs[1] = Q[1] + shift
     Qs[2] = Q[2]
     Qs[3] = Q[3]
-    dx = 0.5 * (P[0] + P[1] - Qs[0] - Qs[1])
-    dz = 0.5 * (P[2] + P[3] - Qs[2] - Qs[3])
     dy = yP - yQ
-    d = np.sqrt(dx * dx + dy * dy + dz * dz)
     size = max(np.hypot(P[1] - P[0], P[3] - P[2]), np.hypot(Q[1] - Q[0], Q[3] - Q[2]))
-    if dy == 0.0 and d < NEAR_SIZES * size:
-        galerkin_stokeslet(P, Qs, out)
-        return
-    for i in range(3):
-        for j in range(3):
-            out[i, j] = 0.0
-    ng = gx.shape[0]
+    if rule_d < 0.0:
+        dx = 0.5 * (P[0] + P[1] - Qs[0] - Qs[1])
+        dz = 0.5 * (P[2] + P[3] - Qs[2] - Qs[3])
+        d = np.sqrt(dx * dx + dy * dy + dz * dz)
+        if dy == 0.0 and d < NEAR_SIZES * size:
+            galerkin_stokeslet(P, Qs, t)
+            for i in range(3):
+                for j in range(3):
+                    out[i, j] += w * t[i, j]
+            return
+        rule = 1
+    elif rule_d >= 4.0 * size:
+        rule = 1
+    elif rule_d >= 2.0 * size:
+        rule = 3
+    else:
+        rule = 4
+    ng = (1, 2, 3, 4, 6)[rule]
     for a in range(ng):
-        xp = P[0] + 0.5 * (gx[a] + 1.0) * (P[1] - P[0])
+        xp = P[0] + 0.5 * (gx[rule, a] + 1.0) * (P[1] - P[0])
         for b in range(ng):
-            zp = P[2] + 0.5 * (gx[b] + 1.0) * (P[3] - P[2])
+            zp = P[2] + 0.5 * (gx[rule, b] + 1.0) * (P[3] - P[2])
             for c in range(ng):
-                xq = Qs[0] + 0.5 * (gx[c] + 1.0) * (Qs[1] - Qs[0])
+                xq = Qs[0] + 0.5 * (gx[rule, c] + 1.0) * (Qs[1] - Qs[0])
                 for e in range(ng):
-                    zq = Qs[2] + 0.5 * (gx[e] + 1.0) * (Qs[3] - Qs[2])
+                    zq = Qs[2] + 0.5 * (gx[rule, e] + 1.0) * (Qs[3] - Qs[2])
                     r[0] = xp - xq
                     r[1] = dy
                     r[2] = zp - zq
                     _stokeslet(r, t)
-                    w = gw[a] * gw[b] * gw[c] * gw[e] / 16.0
+                    wq = w * gw[rule, a] * gw[rule, b] * gw[rule, c] * gw[rule, e] / 16.0
                     for i in range(3):
                         for j in range(3):
-                            out[i, j] += w * t[i, j]
+                            out[i, j] += wq * t[i, j]
+
+
+@njit(cache=True)
+def _far_image_distance(x0, rho2, L):
+    """Distance to the nearest image other than the minimum one (|x0| <= L/2)."""
+    dxf = L - abs(x0)
+    return np.sqrt(dxf * dxf + rho2)
 
 
 @njit(cache=True)
@@ -79,22 +149,34 @@ def _balanced_row(k, n):
 
 
 @njit(cache=True, parallel=True)
-def assemble_patch_patch(rects, ys, L, M, gx, gw, out, r0):
-    """out[r0 + 3p + i, r0 + 3q + j] = sum over images of the patch-patch blocks. Threads over
-    rows p (pairs q >= p, mirrored): blocks (p, q) and (q, p) are written by row p's thread only."""
+def assemble_patch_patch(rects, ys, L, images, nodes, weights, gauge, gx, gw, out, r0):
+    """out[r0 + 3p + i, r0 + 3q + j] = the image-summed patch-patch blocks (`image_terms`).
+    Threads over rows p (pairs q >= p, mirrored): blocks (p, q) and (q, p) are written by row
+    p's thread only."""
     P = rects.shape[0]
+    nt = 1 + 2 * (nodes.shape[0] - 1) + 2 * (nodes.shape[1] - 1)
     for k in prange(P):
         p = _balanced_row(k, P)
-        blk = np.empty((3, 3))
         acc = np.empty((3, 3))
         Qs = np.empty(4)
         r = np.empty(3)
         t = np.empty((3, 3))
+        ts = np.empty(nt)
+        ws = np.empty(nt)
         for q in range(p, P):
             acc[:, :] = 0.0
-            for n in range(-M, M + 1):
-                patch_patch_block(rects[p], ys[p], rects[q], ys[q], n * L, gx, gw, blk, Qs, r, t)
-                acc += blk
+            dx = 0.5 * (rects[p, 0] + rects[p, 1] - rects[q, 0] - rects[q, 1])
+            dz = 0.5 * (rects[p, 2] + rects[p, 3] - rects[q, 2] - rects[q, 3])
+            dy = ys[p] - ys[q]
+            ext = 0.5 * (np.hypot(rects[p, 1] - rects[p, 0], rects[p, 3] - rects[p, 2])
+                         + np.hypot(rects[q, 1] - rects[q, 0], rects[q, 3] - rects[q, 2]))
+            rho2 = dy * dy + dz * dz
+            cnt, hsum, x0 = image_terms(dx, rho2, ext, L, images, nodes, weights, ts, ws)
+            dfar = _far_image_distance(x0, rho2, L)
+            for m in range(cnt):
+                patch_patch_block(rects[p], ys[p], rects[q], ys[q], ts[m] * L, -1.0 if m == 0 else dfar,
+                                  gx, gw, ws[m], acc, Qs, r, t)
+            _regularise(acc, hsum, gauge)
             for i in range(3):
                 for j in range(3):
                     out[r0 + 3 * p + i, r0 + 3 * q + j] = acc[i, j]
@@ -191,93 +273,133 @@ def point_force_rows(xa, aa, yv, out):
 
 
 @njit(cache=True)
-def sphere_patch_rows(xa, aa, R, yq, L, M, gx, gw, out, y):
-    """(11, 3) sum over images of the patch-averaged DBB87 rows of sphere (xa, aa) for a unit
-    point force spread over rectangle R on y = yq. ``gx, gw`` (5, 7): tensor Gauss rules of
-    1, 2, 3, 4 and 6 points in rows 0-4 (padded); column 6 of row 0 holds the distance
-    thresholds, in patch sizes (diagonals), t0 < t1 < t2 < t3 in gw[0, 1:5]: 6 points within t0
-    sizes (patches split to half the distance), 4 within t1, 3 within t2, 2 within t3, 1 beyond
-    (see `wallsd.walls.slit.SPHERE_PATCH_RULE` for the values and their measured error).
-    ``y`` (3,) scratch."""
-    y[1] = yq
+def _sphere_patch_rule(dist, size, gw):
+    """Rule row (0-4: 1, 2, 3, 4, 6 points) for a patch of diagonal ``size`` at ``dist`` (the
+    thresholds t0 < t1 < t2 < t3 in gw[0, 1:5], in patch diagonals)."""
+    if dist < gw[0, 1] * size:
+        return 4
+    if dist < gw[0, 2] * size:
+        return 3
+    if dist < gw[0, 3] * size:
+        return 2
+    if dist < gw[0, 4] * size:
+        return 1
+    return 0
+
+
+@njit(cache=True)
+def _add_patch_average(xa, aa, R, yq, shift, rule, k, gx, gw, w, out, y):
+    """out (11, 3) += w times the rows of sphere (xa, aa) for a unit force spread over rectangle R
+    (on y = yq) shifted by ``shift`` in x: rule row ``rule`` on k x k sub-patches."""
     lx = R[1] - R[0]
     lz = R[3] - R[2]
-    size = np.hypot(lx, lz)
-    t0, t1, t2, t3 = gw[0, 1], gw[0, 2], gw[0, 3], gw[0, 4]
+    ng = (1, 2, 3, 4, 6)[rule]
+    norm = w / (4.0 * k * k)  # the product Gauss weights over the k x k sub-patches sum to 4 k^2
+    y[1] = yq
+    for sx in range(k):
+        for sz in range(k):
+            for p1 in range(ng):
+                y[0] = R[0] + shift + lx * (sx + 0.5 * (gx[rule, p1] + 1.0)) / k
+                for p2 in range(ng):
+                    y[2] = R[2] + lz * (sz + 0.5 * (gx[rule, p2] + 1.0)) / k
+                    add_point_force_rows(xa, aa, y, gw[rule, p1] * gw[rule, p2] * norm, out)
+
+
+@njit(cache=True)
+def _splits(size, dist):
+    k = 1
+    while size / k > 0.5 * dist and k < 64:
+        k *= 2
+    return k
+
+
+@njit(cache=True)
+def sphere_patch_rows(xa, aa, R, yq, L, images, nodes, weights, gauge, gx, gw, out, y, ts, ws):
+    """(11, 3) image sum (`image_terms`) of the patch-averaged DBB87 rows of sphere (xa, aa) for
+    a unit point force spread over rectangle R on y = yq. ``gx, gw`` (5, 7): tensor Gauss rules
+    of 1, 2, 3, 4 and 6 points in rows 0-4 (padded); row 0 of gw holds the distance thresholds,
+    in patch sizes (diagonals), t0 < t1 < t2 < t3 in gw[0, 1:5]: 6 points within t0 sizes
+    (patches split to half the distance), 4 within t1, 3 within t2, 2 within t3, 1 beyond (see
+    `wallsd.walls.slit.SPHERE_PATCH_RULE` for the values and their measured error). The minimum
+    image picks its rule by its distance; every other image uses the rule of the nearest other
+    image, so that the image series is smooth for the Gauss tail. ``y`` (3,), ts, ws scratch."""
+    size = np.hypot(R[1] - R[0], R[3] - R[2])
+    cx = 0.5 * (R[0] + R[1])
+    cz = 0.5 * (R[2] + R[3])
     for i in range(11):
         for j in range(3):
             out[i, j] = 0.0
-    for n in range(-M, M + 1):
-        cx = 0.5 * (R[0] + R[1]) + n * L
-        cz = 0.5 * (R[2] + R[3])
-        dist = np.sqrt((xa[0] - cx) ** 2 + (xa[1] - yq) ** 2 + (xa[2] - cz) ** 2)
-        if dist < t0 * size:
-            rule = 4
-        elif dist < t1 * size:
-            rule = 3
-        elif dist < t2 * size:
-            rule = 2
-        elif dist < t3 * size:
-            rule = 1
-        else:
-            rule = 0
-        ng = (1, 2, 3, 4, 6)[rule]
-        k = 1
-        while size / k > 0.5 * dist and k < 64:
-            k *= 2
-        norm = 1.0 / (4.0 * k * k)  # the product Gauss weights over the k x k sub-patches sum to 4 k^2
-        for sx in range(k):
-            for sz in range(k):
-                for p1 in range(ng):
-                    y[0] = R[0] + n * L + lx * (sx + 0.5 * (gx[rule, p1] + 1.0)) / k
-                    for p2 in range(ng):
-                        y[2] = R[2] + lz * (sz + 0.5 * (gx[rule, p2] + 1.0)) / k
-                        add_point_force_rows(xa, aa, y, gw[rule, p1] * gw[rule, p2] * norm, out)
+    dy = xa[1] - yq
+    dz = xa[2] - cz
+    rho2 = dy * dy + dz * dz
+    cnt, hsum, x0 = image_terms(xa[0] - cx, rho2, 0.5 * size, L, images, nodes, weights, ts, ws)
+    d0 = np.sqrt(x0 * x0 + rho2)
+    _add_patch_average(xa, aa, R, yq, ts[0] * L, _sphere_patch_rule(d0, size, gw), _splits(size, d0),
+                       gx, gw, 1.0, out, y)
+    dfar = _far_image_distance(x0, rho2, L)
+    rule = _sphere_patch_rule(dfar, size, gw)
+    k = _splits(size, dfar)
+    for m in range(1, cnt):
+        _add_patch_average(xa, aa, R, yq, ts[m] * L, rule, k, gx, gw, ws[m], out, y)
+    _regularise(out, hsum, gauge)
 
 
 @njit(cache=True, parallel=True)
-def assemble_sphere_patch(pos, radii, local, rects, ys, L, M, gx, gw, out):
+def assemble_sphere_patch(pos, radii, local, rects, ys, L, images, nodes, weights, gauge, gx, gw, out):
     """out (n m, 3 P): sphere rows (local components) x patch columns (threads over spheres;
     each entry is written by one thread, so the result does not depend on the thread count)."""
     n = pos.shape[0]
     m = local.shape[0]
     P = rects.shape[0]
+    nt = 1 + 2 * (nodes.shape[0] - 1) + 2 * (nodes.shape[1] - 1)
     for a in prange(n):
         blk = np.empty((11, 3))
         y = np.empty(3)
+        ts = np.empty(nt)
+        ws = np.empty(nt)
         for q in range(P):
-            sphere_patch_rows(pos[a], radii[a], rects[q], ys[q], L, M, gx, gw, blk, y)
+            sphere_patch_rows(pos[a], radii[a], rects[q], ys[q], L, images, nodes, weights, gauge, gx, gw,
+                              blk, y, ts, ws)
             for pi in range(m):
                 for j in range(3):
                     out[a * m + pi, 3 * q + j] = blk[local[pi], j]
 
 
 @njit(cache=True, parallel=True)
-def assemble_sphere_sphere(pos, radii, local, L, M, out):
-    """Periodic DBB87 sphere-sphere blocks (self images included). Threads over rows a (pairs
-    b >= a, mirrored): the blocks (a, b) and (b, a) are written by row a's thread only."""
+def assemble_sphere_sphere(pos, radii, local, L, images, nodes, weights, gauge, out):
+    """Periodic DBB87 sphere-sphere blocks (self images included, `image_terms`). Threads over
+    rows a (pairs b >= a, mirrored): the blocks (a, b) and (b, a) are written by row a's thread
+    only."""
     n = pos.shape[0]
     m = local.shape[0]
+    nt = 1 + 2 * (nodes.shape[0] - 1) + 2 * (nodes.shape[1] - 1)
     for k in prange(n):
         a = _balanced_row(k, n)
         B, blk, e, EF, US, EL, ES = pair_scratch()
         acc = np.empty((11, 11))
         xb = np.empty(3)
+        ts = np.empty(nt)
+        ws = np.empty(nt)
         for b in range(a, n):
             for i in range(11):
                 for j in range(11):
                     acc[i, j] = 0.0
-            for s in range(-M, M + 1):
-                if a == b and s == 0:
+            dy = pos[a, 1] - pos[b, 1]
+            dz = pos[a, 2] - pos[b, 2]
+            cnt, hsum, x0 = image_terms(pos[a, 0] - pos[b, 0], dy * dy + dz * dz, 0.0, L, images, nodes,
+                                        weights, ts, ws)
+            for t in range(cnt):
+                if a == b and t == 0:
                     self_block(radii[a], blk)
                 else:
-                    xb[0] = pos[b, 0] + s * L
+                    xb[0] = pos[b, 0] + ts[t] * L
                     xb[1] = pos[b, 1]
                     xb[2] = pos[b, 2]
                     pair_block_work(pos[a], radii[a], xb, radii[b], B, blk, e, EF, US, EL, ES)
                 for i in range(11):
                     for j in range(11):
-                        acc[i, j] += blk[i, j]
+                        acc[i, j] += ws[t] * blk[i, j]
+            _regularise(acc, hsum, gauge)
             for p in range(m):
                 for q in range(m):
                     v = acc[local[p], local[q]]

@@ -136,8 +136,7 @@ def make_plan(scene: Scene, *, route: str | None = None, walls=None) -> Plan:
             unk = f"{len(sw.mirror_pairs[0])} even patch unknowns (mirror pairs)"
         else:
             unk = f"{3 * npatch} patch unknowns"
-        terms.append(f"patch walls ({npatch} patches, {unk}, eliminated; images |n| <= {w.images}"
-                     f"{' + analytic tail' if sw.tail_active else ''}), {mode}")
+        terms.append(f"patch walls ({npatch} patches, {unk}, eliminated; exact x-periodic image sums), {mode}")
         npu = 3.0 * npatch
         wall_flops = npu**3 * 2 / 3 + npu**2 * 2 * dofs.size
         wall_bytes = 8 * npu * npu * 2

@@ -336,7 +336,9 @@ class Walls:
     patch_size : float [length], smallest patch edge (under the particle layer)
     patch_growth : float >= 1, growth of the patch edge away from z = 0
     half_width : float or None [length], near region |z| <= half_width (default 2 H)
-    images : int, periodic images |n| <= images summed explicitly
+    images : int, periodic images summed explicitly on each side of the minimum image before the
+        Gauss tail that sums all the others (wallsd.walls.images); the sums are exact whatever it
+        is (to ~1e-11 per entry): a check, not an accuracy knob (default 0)
     bottom_mesh, top_mesh : str or None, patch mesh files (meshio formats, e.g. the .vtu files in
         meshes/) used instead of the generated graded meshes; give both or neither. Relative
         paths are resolved against the scene file's folder (or the working directory)
@@ -351,7 +353,7 @@ class Walls:
     patch_size: float = 0.5
     patch_growth: float = 1.3
     half_width: float | None = None
-    images: int = 2
+    images: int = 0
     bottom_mesh: str | None = None
     top_mesh: str | None = None
 

@@ -36,13 +36,8 @@ from ..dofs import DofMap
 from ..errors import MeshError, SolverError
 from ..geometry import SlitCell
 from ..hydro.linalg import cholesky_upper, matmul, tiled_for
-from .tail import add_patch_patch_tail, add_sphere_patch_tail, add_sphere_sphere_tail, tail_tensor
+from .images import ImageRules, image_rules
 from .mesh import PatchMesh, graded_edges, strip_mesh
-
-#: Gauss-Legendre points per direction for far patch-patch averages (sphere-patch averages pick
-#: 2, 4 or 6 points by distance, see wallsd._kernels.slit.sphere_patch_rows).
-PATCH_PATCH_GAUSS = 2
-
 
 #: Factored patch systems up to this size are cached on disk (`wallsd.diskcache`; the folder bound
 #: WALLSD_CACHE_MAX_MB applies as well).
@@ -54,7 +49,7 @@ def _kernel_hash() -> str:
 
     here = Path(__file__).resolve().parents[1]  # the wallsd package folder
     h = hashlib.sha1()
-    for name in ("_kernels/patches.py", "_kernels/slit.py", "walls/tail.py", "walls/slit.py"):
+    for name in ("_kernels/patches.py", "_kernels/slit.py", "walls/images.py", "walls/slit.py"):
         h.update((here / name).read_bytes())
     return h.hexdigest()[:12]
 
@@ -146,15 +141,15 @@ class SlitWalls:
     ----------
     cell : SlitCell (height H, period L)
     bottom, top : PatchMesh on y = 0 and y = H
-    images : int, periodic images summed explicitly, |n| <= images
-    tail : bool, add the analytic second-order tail of the images |n| > images (wallsd._slit_tail)
+    images : int, images summed explicitly on each side of the minimum image before the Gauss
+        tail (`wallsd.walls.images`); the sums are exact whatever it is (to ~1e-11 per entry), it
+        is kept to show that
     """
 
     cell: SlitCell
     bottom: PatchMesh
     top: PatchMesh
-    images: int = 2
-    tail: bool = True
+    images: int = 0
 
     def __post_init__(self):
         H, L = self.cell.height, self.cell.period
@@ -169,39 +164,37 @@ class SlitWalls:
     def n_patches(self) -> int:
         return self.bottom.n_patches + self.top.n_patches
 
-    @property
-    def tail_active(self) -> bool:
-        """The analytic tail is a Taylor series in r/(n L); it is used only when the first omitted
-        image lies beyond twice the largest separation in the system ((M+1) L > 2 r_max), else it
-        could spoil positive definiteness (then the images converge like M^-2 without it)."""
-        if not self.tail:
-            return False
+    @cached_property
+    def image_rules(self) -> ImageRules:
+        """The exact image sums' rules for this cell: no pair in it is farther apart than half a
+        period in x, the gap in y and the near region's width in z, plus the largest patch."""
+        rects, _ = self.patch_arrays()
         zc = max(self.bottom.half_width, self.top.half_width)
-        rmax = np.sqrt(self.cell.period**2 + self.cell.height**2 + (2 * zc) ** 2)
-        return (self.images + 1) * self.cell.period > 2 * rmax
+        reach = np.sqrt((self.cell.period / 2) ** 2 + self.cell.height**2 + (2 * zc) ** 2)
+        reach += float(np.max(np.hypot(rects[:, 1] - rects[:, 0], rects[:, 3] - rects[:, 2])))
+        return image_rules(self.cell.period, reach, self.images)
 
     @cached_property
     def patch_matrix(self) -> np.ndarray:
         """The patch-patch block W_pp (3P, 3P): Galerkin-averaged periodic Stokeslet between
-        patches (it depends only on the meshes, the period and the images)."""
+        patches, summed exactly over the images (it depends only on the meshes and the period)."""
         rects, ys = self.patch_arrays()
         P = len(rects)
         W = np.zeros((3 * P, 3 * P))
-        g2 = np.polynomial.legendre.leggauss(PATCH_PATCH_GAUSS)
-        assemble_patch_patch(rects, ys, float(self.cell.period), int(self.images), g2[0], g2[1], W, 0)
-        if self.tail_active:
-            add_patch_patch_tail(tail_tensor(float(self.cell.period), int(self.images)), rects, ys, W)
+        ir = self.image_rules
+        gx, gw = _sphere_patch_rules()
+        assemble_patch_patch(rects, ys, ir.period, ir.images, ir.nodes, ir.weights, ir.gauge, gx, gw, W, 0)
         return W
 
     def _cache_key(self, kind: str) -> str:
         """Hash of everything the factored patch system depends on: patches, period, images,
-        tail, quadrature and the kernel sources."""
+        quadrature and the kernel sources."""
         import hashlib
 
         rects, ys = self.patch_arrays()
         h = hashlib.sha1()
-        for a in (rects, ys, np.array([self.cell.period, self.cell.height, self.images, self.tail_active,
-                                       PATCH_PATCH_GAUSS], float)):
+        for a in (rects, ys, np.array([self.cell.period, self.cell.height, self.images], float),
+                  np.asarray(SPHERE_PATCH_RULE, float)):
             h.update(np.ascontiguousarray(a, float).tobytes())
         h.update(kind.encode())
         h.update(_KERNEL_HASH.encode())
@@ -337,7 +330,7 @@ class SlitWalls:
 
 
 def graded_walls(height: float, period: float, half_width: float, h_min: float, growth: float, *,
-                 x_centre: float | None = None, images: int = 2) -> SlitWalls:
+                 x_centre: float | None = None, images: int = 0) -> SlitWalls:
     """Walls with patches of size ``h_min`` under ``z = 0`` (and under ``x = x_centre`` if given,
     else uniform in x) growing by ``growth`` away from there, out to ``|z| = half_width``."""
     ze = graded_edges(half_width, h_min, growth)
@@ -356,7 +349,7 @@ def graded_walls(height: float, period: float, half_width: float, h_min: float, 
 
 def combined_mobility(positions: np.ndarray, radii: np.ndarray, dofs: DofMap, walls: SlitWalls) -> np.ndarray:
     """The symmetric grand mobility of spheres (layout ``dofs``) and patches (3 force components
-    each, bottom then top), x-periodic free-space Stokeslet with |n| <= walls.images."""
+    each, bottom then top), exact x-periodic free-space Stokeslet (`wallsd.walls.images`)."""
     rects, ys = walls.patch_arrays()
     ns = dofs.size
     n = ns + 3 * len(rects)
@@ -379,16 +372,13 @@ def sphere_patch_coupling(positions: np.ndarray, radii: np.ndarray, dofs: DofMap
     ns = dofs.size
     pos = np.ascontiguousarray(positions, float)
     rad = np.ascontiguousarray(radii, float)
-    L, M = float(walls.cell.period), int(walls.images)
+    ir = walls.image_rules
     Mss = np.zeros((ns, ns))
-    assemble_sphere_sphere(pos, rad, dofs.local, L, M, Mss)
+    assemble_sphere_sphere(pos, rad, dofs.local, ir.period, ir.images, ir.nodes, ir.weights, ir.gauge, Mss)
     Msp = np.zeros((ns, 3 * len(rects)))
     gx, gw = _sphere_patch_rules()
-    assemble_sphere_patch(pos, rad, dofs.local, rects, ys, L, M, gx, gw, Msp)
-    if walls.tail_active:
-        C = tail_tensor(L, M)
-        add_sphere_sphere_tail(C, pos, rad, dofs.local, Mss)
-        add_sphere_patch_tail(C, pos, rad, dofs.local, rects, ys, Msp)
+    assemble_sphere_patch(pos, rad, dofs.local, rects, ys, ir.period, ir.images, ir.nodes, ir.weights, ir.gauge,
+                          gx, gw, Msp)
     return Mss, Msp
 
 
@@ -434,7 +424,7 @@ def wall_corrected_mobility(positions: np.ndarray, radii: np.ndarray, dofs: DofM
     except np.linalg.LinAlgError:
         raise SolverError(
             "the wall-corrected mobility is not positive definite: the wall discretisation is not "
-            f"consistent for this configuration ({walls.n_patches} patches, images |n| <= {walls.images}); "
-            "refine the patches, widen the near region or raise [walls] images"
+            f"consistent for this configuration ({walls.n_patches} patches); refine the patches or widen "
+            "the near region"
         ) from None
     return Meff

@@ -1,0 +1,129 @@
+"""Exact x-periodic image sums: the minimum image explicitly, all the others by a Gauss rule for
+the discrete measure of the images (issue 16, item 1).
+
+Every entry between a target and a source in the x-periodic cell (period L) is a sum over the
+source's images, ``sum_t f(x0 - t L)`` with x0 the minimum-image separation. The Stokeslet sum
+diverges like sum 1/|t|; its divergent part is a constant tensor J(t L e_x) per image, which
+force neutrality removes (the slit takes up every force locally), so the kernels sum the
+regularised series
+
+    G(r) = f(r0) + sum_{t != 0} [f(r0 - t L e_x) - J(t L e_x)]       (J only in the U-F part)
+
+which is exactly periodic (the symmetric partial sums converge to a function of r mod L). With
+``M`` further images on each side summed explicitly, the rest pairs +t and -t:
+
+    g(s) = f(r0 + s L) + f(r0 - s L) - 2 J(s L e_x) = s^-3 h(1/s^2),
+
+h analytic in 1/s^2 for s L > |r0| (a Taylor series in r0/(sL) whose odd orders cancel between
++s and -s, and whose zeroth order is the subtracted constant). So ``sum_{s > M} g(s)`` is a
+Gauss rule for the discrete measure with points v = 1/s^2 and weights s^-3, s = M+1, M+2, ...
+(nodes and weights by the Stieltjes procedure on that measure, `tail_rule`). K nodes integrate
+polynomials of degree 2K-1 in v exactly; the error falls like q^(4K) with q = |r0|/((M+1) L),
+and it stays small even for q > 1 because h is smooth on the whole support.
+
+Measured against brute-force sums (2e5 images, Richardson-extrapolated) of the Stokeslet, the
+relative error of a pair entry is below 1e-11 when K >= 4 + 1.75 q (q <= 4); beyond q = 4 the
+explicit window is widened. `plan_terms` picks M and K per pair that way. [derived here; the
+tests compare every kernel with brute-force sums to 1e-10]
+
+A gauge constant ``c8 (2/L) H_N diag(2, 1, 1)`` (H_N the harmonic number) is added to the U-F
+part of every pair: neutrality removes it from everything physical, and it keeps the patch block
+positive definite (it plays the role of the images |n| <= N of a truncated sum).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+
+#: Gauss nodes used at most per pair (the rule of `plan_terms`: K = ceil(4 + 1.75 q) for q <= 4).
+K_MAX = 11
+#: Largest q = |r0| / ((M + 1) L) before the explicit window is widened.
+Q_MAX = 4.0
+#: Points of the discrete measure summed exactly when building a rule; the rest (weight
+#: sum n^-3 ~ 1/(2 N^2)) is lumped into one point at v = 1/(N + 1/2)^2.
+_MEASURE_POINTS = 100_000
+
+
+@lru_cache(maxsize=None)
+def tail_rule(M: int, K: int) -> tuple[np.ndarray, np.ndarray]:
+    """(s (K,), w (K,)) with ``sum_{n > M} g(n) ~ sum_k w_k g(s_k)`` for g(s) = s^-3 h(1/s^2), h
+    smooth: the K-point Gauss rule of the measure sum_{n>M} n^-3 delta(v - 1/n^2), by the Stieltjes
+    procedure (stable on a discrete measure), nodes and weights from its Jacobi matrix."""
+    if K < 1 or M < 0:
+        raise ValueError(f"tail_rule needs M >= 0 and K >= 1, got M = {M}, K = {K}")
+    N = _MEASURE_POINTS + M
+    n = np.arange(M + 1, N + 1, dtype=float)
+    v = np.r_[1.0 / n**2, 1.0 / (N + 0.5) ** 2]
+    w = np.r_[n**-3.0, 0.5 / (N + 0.5) ** 2]
+    a = np.zeros(K)
+    b = np.zeros(K)
+    p_prev = np.zeros_like(v)
+    p = np.ones_like(v)
+    norm_prev = 1.0
+    for k in range(K):
+        norm = float(np.dot(w, p * p))
+        a[k] = float(np.dot(w, v * p * p)) / norm
+        if k:
+            b[k] = norm / norm_prev
+        p, p_prev = (v - a[k]) * p - b[k] * p_prev, p
+        norm_prev = norm
+    off = np.sqrt(b[1:])
+    nodes, vecs = np.linalg.eigh(np.diag(a) + np.diag(off, 1) + np.diag(off, -1))
+    weights = vecs[0] ** 2 * w.sum()
+    s = nodes**-0.5
+    return s, weights * s**3
+
+
+def k_for(q: float) -> int:
+    """Gauss nodes needed for relative error < 1e-11 at q = |r0| / ((M + 1) L) (measured)."""
+    return min(K_MAX, int(math.ceil(4.0 + 1.75 * q)))
+
+
+def window_for(reach: float, period: float, images: int) -> int:
+    """Explicit images per side for a pair whose separation (plus source extent) is ``reach``."""
+    return max(int(images), int(math.ceil(reach / (period * Q_MAX))) - 1)
+
+
+@dataclass(frozen=True)
+class ImageRules:
+    """Everything the kernels need to sum images exactly, as arrays (numba-friendly).
+
+    Attributes
+    ----------
+    period : L
+    images : explicit images on each side of the minimum image at least (more where a pair
+        needs them); results do not depend on it beyond the rule's error
+    nodes, weights : (M_max + 1, K_MAX + 1, K_MAX): ``nodes[M, K, :K]`` the K-point rule after M
+        explicit images per side (`tail_rule`); unused entries are 0
+    gauge : the gauge constant's scalar, c8 (2/L) H_N (added as gauge * diag(2, 1, 1))
+    """
+
+    period: float
+    images: int
+    nodes: np.ndarray
+    weights: np.ndarray
+    gauge: float
+
+    @property
+    def max_window(self) -> int:
+        return self.nodes.shape[0] - 1
+
+
+def image_rules(period: float, reach: float, images: int = 0) -> ImageRules:
+    """The rules for a cell of period L in which no pair's separation plus source extent exceeds
+    ``reach`` [a]; the gauge uses N = max(2, ceil(reach / L)) images."""
+    L = float(period)
+    m_max = window_for(reach, L, images)
+    nodes = np.zeros((m_max + 1, K_MAX + 1, K_MAX))
+    weights = np.zeros_like(nodes)
+    for M in range(int(images), m_max + 1):
+        for K in range(1, K_MAX + 1):
+            s, w = tail_rule(M, K)
+            nodes[M, K, :K], weights[M, K, :K] = s, w
+    n_gauge = max(2, int(math.ceil(reach / L)))
+    gauge = 2.0 * sum(1.0 / j for j in range(1, n_gauge + 1)) / L / (8.0 * math.pi)
+    return ImageRules(L, int(images), nodes, weights, gauge)
