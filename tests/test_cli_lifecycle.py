@@ -147,9 +147,9 @@ def test_check_rejects_what_run_rejects(tmp_path, monkeypatch, capsys):
     assert main(["run", "r.toml", "-q"]) == 2
     e_run = capsys.readouterr().err
     assert "radius ratio 20" in e_check and e_check == e_run
-    # walls with more patches than the dense patch system allows: refused by check, before any work
-    scene = ("[spheres]\npositions = [[5.0, 5.0, 0.0]]\n[walls]\nheight = 10.0\nperiod = 60.0\n"
-             "top_velocity = [1.0, 0.0, 0.0]\npatch_size = 0.25\nhalf_width = 40.0\n")
+    # walls with more patches than the patch system allows: refused by check, before any work
+    scene = ("[spheres]\npositions = [[5.0, 5.0, 0.0]]\n[walls]\nheight = 10.0\nperiod = 600.0\n"
+             "top_velocity = [1.0, 0.0, 0.0]\npatch_size = 0.05\nhalf_width = 40.0\n")
     (tmp_path / "w.toml").write_text(scene)
     t0 = time.perf_counter()
     assert main(["check", "w.toml"]) == 2

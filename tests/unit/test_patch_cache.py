@@ -1,10 +1,22 @@
-"""The on-disk cache of factored patch systems (wallsd.diskcache, used by wallsd.slit)."""
+"""The on-disk cache of factored patch systems (wallsd.diskcache, used by wallsd.slit for the
+dense route: meshes that are not uniform columns in x; the block-circulant route of uniform
+columns factors in a fraction of a second and is not cached)."""
+
+import dataclasses
 
 import numpy as np
 import pytest
 
 from wallsd.dofs import DofMap
-from wallsd.walls.slit import graded_walls, wall_corrected_mobility
+from wallsd.walls import slit
+
+
+def graded_walls(*args, **kw):
+    """Generated walls on the dense (cached) route."""
+    return dataclasses.replace(slit.graded_walls(*args, **kw), structured=False)
+
+
+wall_corrected_mobility = slit.wall_corrected_mobility
 
 
 def _M(walls):
@@ -260,7 +272,7 @@ def test_a_system_too_large_for_memory_is_refused_before_work(monkeypatch):
     sc = wallsd.Scene.from_dict({"spheres": {"positions": [[5.0, 5.0, 0.0]]},
                                  "walls": {"height": 10.0, "period": 10.0, "top_velocity": [1.0, 0.0, 0.0],
                                            "patch_size": 1.5, "patch_growth": 1.6}})
-    monkeypatch.setattr(linalg, "available_memory", lambda: 2**20)  # pretend: 1 MiB free
+    monkeypatch.setattr(linalg, "available_memory", lambda: 2**10)  # pretend: 1 KiB free
     with pytest.raises(SceneError, match=r"needs about .* GiB of memory, 0\.0 GiB are available; use fewer spheres"):
         wallsd.Model(sc)
     monkeypatch.setattr(linalg, "available_memory", lambda: None)  # unknown: no refusal

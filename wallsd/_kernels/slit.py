@@ -86,30 +86,28 @@ def _regularise(out, hsum, gauge):
 @njit(cache=True)
 def patch_patch_block(P, yP, Q, yQ, shift, rule_d, gx, gw, w, out, Qs, r, t):
     """out (3, 3) += w times the Galerkin-averaged Stokeslet: mean velocity over P due to a unit
-    force spread over Q shifted by ``shift`` in x. ``rule_d`` < 0: closed form for coplanar pairs
-    closer than NEAR_SIZES patch sizes, 2 x 2 Gauss points per patch otherwise (the minimum
-    image); ``rule_d`` >= 0 (the other images): Gauss with 2, 4 or 6 points per direction for
-    rule_d beyond 4, 2 or below 2 patch sizes, the same for every image of the pair so that the
-    image series stays smooth. gx, gw (5, 7): the rules of `sphere_patch_rows`. Qs (4,), r (3,),
-    t (3, 3) scratch."""
+    force spread over Q shifted by ``shift`` in x. Closed form for coplanar pairs closer than
+    NEAR_SIZES patch sizes; otherwise Gauss with 2, 4 or 6 points per direction for ``rule_d``
+    beyond 4, 2 or below 2 patch sizes (the caller passes the minimum image's distance for it and
+    the nearest other image's for all others, so the image series is smooth and the two images
+    of a pair exactly L/2 apart get the same rule). gx, gw (5, 7): the rules of
+    `sphere_patch_rows`. Qs (4,), r (3,), t (3, 3) scratch."""
     Qs[0] = Q[0] + shift
     Qs[1] = Q[1] + shift
     Qs[2] = Q[2]
     Qs[3] = Q[3]
     dy = yP - yQ
     size = max(np.hypot(P[1] - P[0], P[3] - P[2]), np.hypot(Q[1] - Q[0], Q[3] - Q[2]))
-    if rule_d < 0.0:
+    if dy == 0.0:
         dx = 0.5 * (P[0] + P[1] - Qs[0] - Qs[1])
         dz = 0.5 * (P[2] + P[3] - Qs[2] - Qs[3])
-        d = np.sqrt(dx * dx + dy * dy + dz * dz)
-        if dy == 0.0 and d < NEAR_SIZES * size:
+        if dx * dx + dz * dz < (NEAR_SIZES * size) ** 2:
             galerkin_stokeslet(P, Qs, t)
             for i in range(3):
                 for j in range(3):
                     out[i, j] += w * t[i, j]
             return
-        rule = 1
-    elif rule_d >= 4.0 * size:
+    if rule_d >= 4.0 * size:
         rule = 1
     elif rule_d >= 2.0 * size:
         rule = 3
@@ -148,9 +146,27 @@ def _balanced_row(k, n):
     return k // 2 if k % 2 == 0 else n - 1 - k // 2
 
 
+@njit(cache=True)
+def patch_pair_sum(P, yP, Q, yQ, L, images, nodes, weights, gauge, gx, gw, acc, Qs, r, t, ts, ws):
+    """acc (3, 3) = the image-summed (`image_terms`) Galerkin block: mean velocity over P due to a
+    unit force spread over Q and its images. Qs, r, t, ts, ws scratch."""
+    acc[:, :] = 0.0
+    dx = 0.5 * (P[0] + P[1] - Q[0] - Q[1])
+    dz = 0.5 * (P[2] + P[3] - Q[2] - Q[3])
+    dy = yP - yQ
+    ext = 0.5 * (np.hypot(P[1] - P[0], P[3] - P[2]) + np.hypot(Q[1] - Q[0], Q[3] - Q[2]))
+    rho2 = dy * dy + dz * dz
+    cnt, hsum, x0 = image_terms(dx, rho2, ext, L, images, nodes, weights, ts, ws)
+    dfar = _far_image_distance(x0, rho2, L)
+    d0 = np.sqrt(x0 * x0 + rho2)
+    for m in range(cnt):
+        patch_patch_block(P, yP, Q, yQ, ts[m] * L, d0 if m == 0 else dfar, gx, gw, ws[m], acc, Qs, r, t)
+    _regularise(acc, hsum, gauge)
+
+
 @njit(cache=True, parallel=True)
 def assemble_patch_patch(rects, ys, L, images, nodes, weights, gauge, gx, gw, out, r0):
-    """out[r0 + 3p + i, r0 + 3q + j] = the image-summed patch-patch blocks (`image_terms`).
+    """out[r0 + 3p + i, r0 + 3q + j] = the image-summed patch-patch blocks (`patch_pair_sum`).
     Threads over rows p (pairs q >= p, mirrored): blocks (p, q) and (q, p) are written by row
     p's thread only."""
     P = rects.shape[0]
@@ -164,23 +180,34 @@ def assemble_patch_patch(rects, ys, L, images, nodes, weights, gauge, gx, gw, ou
         ts = np.empty(nt)
         ws = np.empty(nt)
         for q in range(p, P):
-            acc[:, :] = 0.0
-            dx = 0.5 * (rects[p, 0] + rects[p, 1] - rects[q, 0] - rects[q, 1])
-            dz = 0.5 * (rects[p, 2] + rects[p, 3] - rects[q, 2] - rects[q, 3])
-            dy = ys[p] - ys[q]
-            ext = 0.5 * (np.hypot(rects[p, 1] - rects[p, 0], rects[p, 3] - rects[p, 2])
-                         + np.hypot(rects[q, 1] - rects[q, 0], rects[q, 3] - rects[q, 2]))
-            rho2 = dy * dy + dz * dz
-            cnt, hsum, x0 = image_terms(dx, rho2, ext, L, images, nodes, weights, ts, ws)
-            dfar = _far_image_distance(x0, rho2, L)
-            for m in range(cnt):
-                patch_patch_block(rects[p], ys[p], rects[q], ys[q], ts[m] * L, -1.0 if m == 0 else dfar,
-                                  gx, gw, ws[m], acc, Qs, r, t)
-            _regularise(acc, hsum, gauge)
+            patch_pair_sum(rects[p], ys[p], rects[q], ys[q], L, images, nodes, weights, gauge, gx, gw, acc, Qs,
+                           r, t, ts, ws)
             for i in range(3):
                 for j in range(3):
                     out[r0 + 3 * p + i, r0 + 3 * q + j] = acc[i, j]
                     out[r0 + 3 * q + j, r0 + 3 * p + i] = acc[i, j]
+
+
+@njit(cache=True, parallel=True)
+def assemble_patch_columns(rects, ys, src, L, images, nodes, weights, gauge, gx, gw, out):
+    """out (3P, 3 len(src)): the image-summed blocks of every patch (rows) with the patches
+    ``src`` (columns, in that order); threads over the rows' patches."""
+    P = rects.shape[0]
+    nt = 1 + 2 * (nodes.shape[0] - 1) + 2 * (nodes.shape[1] - 1)
+    for p in prange(P):
+        acc = np.empty((3, 3))
+        Qs = np.empty(4)
+        r = np.empty(3)
+        t = np.empty((3, 3))
+        ts = np.empty(nt)
+        ws = np.empty(nt)
+        for k in range(src.shape[0]):
+            q = src[k]
+            patch_pair_sum(rects[p], ys[p], rects[q], ys[q], L, images, nodes, weights, gauge, gx, gw, acc, Qs,
+                           r, t, ts, ws)
+            for i in range(3):
+                for j in range(3):
+                    out[3 * p + i, 3 * k + j] = acc[i, j]
 
 
 SQ2 = np.sqrt(2.0)

@@ -9,10 +9,15 @@ from ..errors import SceneError
 from ..geometry import SlitCell
 from ..walls.slit import SlitWalls, graded_walls
 
-__all__ = ["MAX_PATCHES", "build_walls"]
+__all__ = ["MAX_PATCHES", "MAX_STRUCTURED_PATCHES", "build_walls"]
 
-#: Largest number of patches (both walls) a scene may ask for: the patch system is dense.
+#: Largest number of patches (both walls) of a mesh that is not uniform columns in x (the dense
+#: patch system); meshes of uniform columns are factored per Fourier mode and only the memory
+#: check of the plan limits them.
 MAX_PATCHES = 8000
+#: Largest number of patches of generated meshes (uniform columns, factored per Fourier mode):
+#: checked from the edge counts before anything is meshed.
+MAX_STRUCTURED_PATCHES = 200_000
 
 _FROM_FILES: dict = {}
 
@@ -37,9 +42,16 @@ def build_walls(w) -> SlitWalls:
             _FROM_FILES[key] = SlitWalls(SlitCell(float(w.height), float(w.period)), w.meshes[0], w.meshes[1],
                                          int(w.images))
         return _FROM_FILES[key]
+    from ..walls.mesh import graded_edges
+
+    nz = len(graded_edges(float(w.near_half_width), float(w.patch_size), float(w.patch_growth))) - 1
+    count = 2 * max(1, int(round(float(w.period) / float(w.patch_size)))) * nz
+    if count > MAX_STRUCTURED_PATCHES:
+        raise SceneError(f"[walls]: the patch mesh would have {count} patches; at most {MAX_STRUCTURED_PATCHES}: raise "
+                         "patch_size or patch_growth, or reduce half_width")
     sw = _graded(float(w.height), float(w.period), float(w.near_half_width), float(w.patch_size),
                  float(w.patch_growth), int(w.images))
-    if sw.n_patches > MAX_PATCHES:
+    if sw.n_patches > MAX_PATCHES and sw.columns is None:
         raise SceneError(f"[walls]: the patch mesh has {sw.n_patches} patches (dense patch system of "
                          f"{(3 * sw.n_patches) ** 2 * 8 / 2**30:.1f} GiB); at most {MAX_PATCHES}: raise patch_size "
                          "or patch_growth, or reduce half_width")

@@ -136,10 +136,17 @@ def make_plan(scene: Scene, *, route: str | None = None, walls=None) -> Plan:
             unk = f"{len(sw.mirror_pairs[0])} even patch unknowns (mirror pairs)"
         else:
             unk = f"{3 * npatch} patch unknowns"
-        terms.append(f"patch walls ({npatch} patches, {unk}, eliminated; exact x-periodic image sums), {mode}")
         npu = 3.0 * npatch
-        wall_flops = npu**3 * 2 / 3 + npu**2 * 2 * dofs.size
-        wall_bytes = 8 * npu * npu * 2
+        if sw.columns is not None:  # block circulant: one column of blocks, n//2 + 1 factors of one column
+            nc = float(sw.columns.n)
+            b = npu / nc
+            wall_flops = (nc / 2 + 1) * (b**3 / 3 + 8 * b * b * dofs.size) + npu * 2 * dofs.size**2
+            wall_bytes = 8 * npu * b + 16 * (nc / 2 + 1) * b * b + 8 * 4 * npu * dofs.size
+            unk += f", factored per Fourier mode ({sw.columns.n} columns)"
+        else:
+            wall_flops = npu**3 * 2 / 3 + npu**2 * 2 * dofs.size
+            wall_bytes = 8 * npu * npu * 2
+        terms.append(f"patch walls ({npatch} patches, {unk}, eliminated; exact x-periodic image sums), {mode}")
     n = float(dofs.size)
     flops = n * n * 10 + n**3 / 3.0 + (2 * n**3 if route == "resistance" else 0.0)
     nbytes = 8 * n * n * (3 if route == "resistance" else 2)

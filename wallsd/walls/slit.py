@@ -30,12 +30,14 @@ from functools import cached_property
 import numpy as np
 import scipy.linalg as sla
 
-from .._kernels.slit import assemble_patch_patch, assemble_sphere_patch, assemble_sphere_sphere
+from .._kernels.slit import (assemble_patch_columns, assemble_patch_patch, assemble_sphere_patch,
+                             assemble_sphere_sphere)
 from . import cache
 from ..dofs import DofMap
 from ..errors import MeshError, SolverError
 from ..geometry import SlitCell
 from ..hydro.linalg import cholesky_upper, matmul, tiled_for
+from .circulant import Columns, columns_of, even_system, full_system
 from .images import ImageRules, image_rules
 from .mesh import PatchMesh, graded_edges, strip_mesh
 
@@ -144,12 +146,15 @@ class SlitWalls:
     images : int, images summed explicitly on each side of the minimum image before the Gauss
         tail (`wallsd.walls.images`); the sums are exact whatever it is (to ~1e-11 per entry), it
         is kept to show that
+    structured : bool, factor the patch block per Fourier mode in x when the meshes are uniform
+        columns (`wallsd.walls.circulant`); False keeps the dense Cholesky (the reference)
     """
 
     cell: SlitCell
     bottom: PatchMesh
     top: PatchMesh
     images: int = 0
+    structured: bool = True
 
     def __post_init__(self):
         H, L = self.cell.height, self.cell.period
@@ -173,6 +178,27 @@ class SlitWalls:
         reach = np.sqrt((self.cell.period / 2) ** 2 + self.cell.height**2 + (2 * zc) ** 2)
         reach += float(np.max(np.hypot(rects[:, 1] - rects[:, 0], rects[:, 3] - rects[:, 2])))
         return image_rules(self.cell.period, reach, self.images)
+
+    @cached_property
+    def columns(self) -> Columns | None:
+        """The meshes' column structure (uniform columns in x, the same patches in each), or None
+        (then, or with ``structured = False``, the patch block is factored densely)."""
+        if not self.structured:
+            return None
+        rects, ys = self.patch_arrays()
+        return columns_of(rects, ys, self.cell.period)
+
+    @cached_property
+    def column_block(self) -> np.ndarray:
+        """(3P, 3m): every patch's rows of the patch block against the m patches of column 0 (in
+        column order): all of the block-circulant W there is."""
+        rects, ys = self.patch_arrays()
+        src = np.ascontiguousarray(self.columns.order[:self.columns.m])
+        out = np.zeros((3 * len(rects), 3 * len(src)))
+        ir = self.image_rules
+        gx, gw = _sphere_patch_rules()
+        assemble_patch_columns(rects, ys, src, ir.period, ir.images, ir.nodes, ir.weights, ir.gauge, gx, gw, out)
+        return out
 
     @cached_property
     def patch_matrix(self) -> np.ndarray:
@@ -235,6 +261,8 @@ class SlitWalls:
         Bp = np.zeros((3 * P, 3))
         for c in range(3):
             Bp[c::3, c] = 1.0
+        if self.columns is not None:
+            return full_system(self.columns, self.column_block, Bp)
         return self._factored("full", lambda: self.patch_matrix, Bp)
 
     @cached_property
@@ -320,6 +348,8 @@ class SlitWalls:
         Bp[1::3, 1] = 1.0
         i1, i2, w1, w2 = self.mirror_pairs
         Be = w1[:, None] * Bp[i1] + w2[:, None] * Bp[i2]
+        if self.columns is not None:
+            return even_system(self.columns, self.column_block, self.mirror_pairs, Be)
         return self._factored("mirror", lambda: self._mirror_project(self.patch_matrix), Be)
 
     def patch_arrays(self):
