@@ -5,7 +5,7 @@ Prints two tables for the classic cell (H = L = 19.6 a, 49 spheres at phi_A = 0.
 edge 1, growth 1.4, |z| <= 2H, no lubrication so that only the far field is measured):
 
 1. eta_wall (reciprocal theorem), the top wall's shear force and the direct patch-sum normal force
-   against the image count M (|n| <= M; the analytic tail is on from M = 8), with the time of one
+   against the image count M (explicit images per side before the exact Gauss tail: nothing may change), with the time of one
    far-field build;
 2. a forced pair (20 uniform patch columns, edge 0.98) shifted by whole columns: the largest
    change of the velocities, which would be round-off for an exactly periodic cell.
@@ -26,7 +26,7 @@ from wallsd.experiments.couette import couette_cell
 
 
 def image_table(images):
-    print("| images M | tail | eta_wall | top shear force | top normal force (direct sum) | build s |")
+    print("| images M | sums | eta_wall | top shear force | top normal force (direct sum) | build s |")
     print("|---|---|---|---|---|---|")
     for M in images:
         sc = couette_cell(49, 0.4, seed=1, lubrication=False, images=M)
@@ -37,7 +37,7 @@ def image_table(images):
         t = time.perf_counter() - t0
         ob = observables(model, sol)
         direct = wall_forces_direct(model, sol)
-        print(f"| {M} | {'on' if model.walls.tail_active else 'off'} | {ob['eta_wall']:.6f} | "
+        print(f"| {M} | exact | {ob['eta_wall']:.6f} | "
               f"{sol.wall_forces[1, 0]:.5f} | {direct[1, 1]:.4f} | {t:.2f} |", flush=True)
 
 

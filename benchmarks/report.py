@@ -178,7 +178,7 @@ def presets(run, ref):
     rows = []
     for name, knobs in PRESETS.items():
         w, n, r = knobs["walls"], knobs["numerics"], knobs["run"]
-        o = run(patch_size=w["patch_size"], patch_growth=w["patch_growth"], images=w["images"],
+        o = run(patch_size=w["patch_size"], patch_growth=w["patch_growth"], images=w.get("images", 0),
                 far_field_refresh=n["far_field_refresh"], tolerance=r["tolerance"])
         rows.append({"preset": name, "err eta_r": abs(o["eta"] / ref["eta"] - 1), "err N1": abs(o["N1"] - ref["N1"]),
                      "err profile": float(np.nanmax(np.abs(o["profile"] - ref["profile"]))), "run s": o["s"],

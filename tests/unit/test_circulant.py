@@ -15,6 +15,14 @@ from wallsd.walls.circulant import CirculantPatchSystem, columns_of
 from wallsd.walls.slit import PatchSystem, graded_walls, wall_corrected_mobility
 
 
+@pytest.fixture(autouse=True)
+def _always_circulant(monkeypatch):
+    """These cells are small: factor them per Fourier mode all the same."""
+    from wallsd.walls import slit
+
+    monkeypatch.setattr(slit, "CIRCULANT_MIN_UNKNOWNS", 0)
+
+
 def _pair(H=8.0, L=6.0, h=0.75):
     walls = graded_walls(H, L, 2 * H, h, 1.5)
     return walls, dataclasses.replace(walls, structured=False)

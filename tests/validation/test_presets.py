@@ -1,8 +1,8 @@
 """Each numerical preset meets the static errors it claims (wallsd.scene.PRESET_CLAIMS, measured
 by benchmarks/report.py). References: Swan & Brady 2010 (two-wall far field at mid-channel,
 H = 10 a: 6 pi mu a M_normal = 1 - 2.90314/H + 6.32610/H^3 - 7.06805/H^5) and, for the image
-count, the same computation with 8 images (an independent, converged evaluation of the periodic
-sum). The dynamic eta_r claim is measured by the report (a converged reference run takes minutes)."""
+sums, the same computation with 8 explicit images before the Gauss tail (the sums are exact since
+issue 16, so the claim is 1e-10 for every preset). The dynamic eta_r claim is measured by the report (a converged reference run takes minutes)."""
 
 import numpy as np
 import pytest
@@ -35,7 +35,7 @@ def _forced(preset, images=None):
 @pytest.mark.parametrize("preset", list(PRESETS))
 def test_preset_meets_its_image_count_claim(preset):
     u = wallsd.solve(_forced(preset)).velocities[0, 0]
-    ref = wallsd.solve(_forced(preset, images=8)).velocities[0, 0]  # same patches, converged images
+    ref = wallsd.solve(_forced(preset, images=8)).velocities[0, 0]  # same patches, 8 explicit images
     assert abs(u / ref - 1) <= PRESET_CLAIMS[preset]["images"]
 
 

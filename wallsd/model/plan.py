@@ -133,11 +133,13 @@ def make_plan(scene: Scene, *, route: str | None = None, walls=None) -> Plan:
         npatch = sw.n_patches
         mode = f"set force (shear stress {w.shear_stress:g})" if w.set_force else "set velocity"
         if sym == "monolayer" and sw.mirror_map is not None:
-            unk = f"{len(sw.mirror_pairs[0])} even patch unknowns (mirror pairs)"
+            n_unk = len(sw.mirror_pairs[0])
+            unk = f"{n_unk} even patch unknowns (mirror pairs)"
         else:
-            unk = f"{3 * npatch} patch unknowns"
+            n_unk = 3 * npatch
+            unk = f"{n_unk} patch unknowns"
         npu = 3.0 * npatch
-        if sw.columns is not None:  # block circulant: one column of blocks, n//2 + 1 factors of one column
+        if sw.circulant_for(n_unk):  # block circulant: one column of blocks, n//2 + 1 factors of one column
             nc = float(sw.columns.n)
             b = npu / nc
             wall_flops = (nc / 2 + 1) * (b**3 / 3 + 8 * b * b * dofs.size) + npu * 2 * dofs.size**2

@@ -45,6 +45,13 @@ from .mesh import PatchMesh, graded_edges, strip_mesh
 #: WALLSD_CACHE_MAX_MB applies as well).
 CACHE_MAX_BYTES = 512 * 2**20
 
+#: Patch systems of uniform columns with fewer unknowns than this are factored densely all the
+#: same (one cached Cholesky, whose triangular solves beat the per-mode FFT solves there).
+#: Measured 2026-12-18 (benchmarks/walls_exact.py), classic cell: 1,040 even modes, elimination
+#: 12 ms dense against 15-40 ms per mode; 2,496 even modes (edge 0.5), 24.6 ms dense against
+#: 19.8 ms per mode, and 21 s against 1.2 s to assemble and factor.
+CIRCULANT_MIN_UNKNOWNS = 2000
+
 
 def _kernel_hash() -> str:
     import hashlib
@@ -188,6 +195,10 @@ class SlitWalls:
         rects, ys = self.patch_arrays()
         return columns_of(rects, ys, self.cell.period)
 
+    def circulant_for(self, unknowns: int) -> bool:
+        """Whether a patch system of that many unknowns is factored per Fourier mode."""
+        return self.columns is not None and unknowns >= CIRCULANT_MIN_UNKNOWNS
+
     @cached_property
     def column_block(self) -> np.ndarray:
         """(3P, 3m): every patch's rows of the patch block against the m patches of column 0 (in
@@ -261,7 +272,7 @@ class SlitWalls:
         Bp = np.zeros((3 * P, 3))
         for c in range(3):
             Bp[c::3, c] = 1.0
-        if self.columns is not None:
+        if self.circulant_for(3 * P):
             return full_system(self.columns, self.column_block, Bp)
         return self._factored("full", lambda: self.patch_matrix, Bp)
 
@@ -348,7 +359,7 @@ class SlitWalls:
         Bp[1::3, 1] = 1.0
         i1, i2, w1, w2 = self.mirror_pairs
         Be = w1[:, None] * Bp[i1] + w2[:, None] * Bp[i2]
-        if self.columns is not None:
+        if self.circulant_for(len(i1)):
             return even_system(self.columns, self.column_block, self.mirror_pairs, Be)
         return self._factored("mirror", lambda: self._mirror_project(self.patch_matrix), Be)
 
