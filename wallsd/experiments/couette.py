@@ -39,10 +39,10 @@ CLUSTER_GAP = 0.1
 def couette_cell(n: int = 49, phi_area: float = 0.4, *, height: float | None = None, aspect: float = 1.0,
                  wall_speed: float = 1.0, shear_stress: float | None = None, seed: int = 0,
                  lubrication: bool = True, repulsion: tuple[float, float] | None = None,
-                 polydisperse=None, patch_size: float = 1.0, patch_growth: float = 1.4, images: int = 2,
+                 polydisperse=None, patch_size: float = 1.0, patch_growth: float = 1.4, images: int = 0,
                  dt: float = 0.1, tolerance: float = 1e-3, duration: float | None = None, steps: int = 100,
                  far_field_refresh: float = 0.0, min_gap: float = 0.05, wall_gap: float = 0.05,
-                 output: str = "wallsd_couette.h5", name: str | None = None) -> Scene:
+                 far_field: str = "dense", output: str = "wallsd_couette.h5", name: str | None = None) -> Scene:
     """A Couette-cell scene with a random start.
 
     Parameters
@@ -59,6 +59,8 @@ def couette_cell(n: int = 49, phi_area: float = 0.4, *, height: float | None = N
     dt, tolerance, duration, steps : `[run]` (Heun, adaptive)
     far_field_refresh : `[numerics]` multiple time stepping
     min_gap, wall_gap : [a] smallest gaps of the random start
+    far_field : `[walls] far_field` ("dense", or "tabulated": the wall correction interpolated from
+        a table built once per cell, `wallsd.walls.table`)
     """
     if height is None:
         a = 1.0 if polydisperse is None else None
@@ -68,7 +70,7 @@ def couette_cell(n: int = 49, phi_area: float = 0.4, *, height: float | None = N
     pos, radii, L = random_monolayer(n, phi_area, height, None, polydisperse=polydisperse, min_gap=min_gap,
                                      wall_gap=wall_gap, seed=seed)
     walls = {"height": float(height), "period": float(L), "patch_size": patch_size, "patch_growth": patch_growth,
-             "images": images}
+             "images": images, "far_field": far_field}
     if shear_stress is None:
         walls["top_velocity"] = [float(wall_speed), 0.0, 0.0]
     else:
@@ -199,11 +201,12 @@ def default_scene() -> Scene:
     gaps >= 0.05 a); the top wall moves at dU = 1 (time in a/dU), the bottom is at rest;
     two-sphere and particle-wall lubrication; a weak short-range repulsion (F0 = 0.01,
     tau = 227) so that pairs squeezed for long times do not reach round-off gaps; patch walls of
-    edge 1.0 a growing by 1.4 out to |z| = 2H, images |n| <= 2; Heun steps dt <= 1 (tolerance
+    edge 1.0 a growing by 1.4 out to |z| = 2H, exact image sums, the wall correction tabulated
+    once (`wallsd.walls.table`: averaged over the patch columns); Heun steps dt <= 1 (tolerance
     1e-3 a) to t = 1000 -- the seed's whole viscosity trace -- with the far field refreshed every
     0.1 a of relative motion (multiple time stepping: measured to cost < 1e-4 a in the positions,
     benchmarks/couette.py). About 3.5 minutes on a 2-core machine (measured 2026-12-15: 2519
     steps, 209 s; the same run as example 03).
     """
     return couette_cell(49, 0.4, seed=1, duration=1000.0, dt=1.0, far_field_refresh=0.1, repulsion=(0.01, 227.0),
-                        output="wallsd_default.h5", name="classic-couette-cell")
+                        far_field="tabulated", output="wallsd_default.h5", name="classic-couette-cell")

@@ -48,6 +48,7 @@ from ..hydro.mobility import mobility_matrix
 from ..scene import Scene
 from ..walls.lubrication import wall_correction
 from ..walls.slit import SlitWalls, patch_forces, wall_corrected_mobility
+from ..walls.table import TabulatedWalls, tabulated_mobility
 from .build import MAX_PATCHES, build_walls
 from .plan import Plan, make_plan
 
@@ -240,6 +241,21 @@ class Model:
         self.driving = None if w is None else Driving.from_walls(w)
         self.far = FarFieldCache(scene.numerics.far_field_refresh, self.period)
         self.timings = Timings()
+        self.wall_table = None if w is None or w.far_field == "dense" else self._wall_table()
+
+    def _wall_table(self) -> TabulatedWalls:
+        """The tabulated wall correction (`wallsd.walls.table`), checked applicable; its tables are
+        built on the first far-field build."""
+        why = None
+        if self.plan.symmetry != "monolayer":
+            why = "the scene is not solved as a monolayer (all centres at z = 0, in-plane forcing)"
+        elif self.walls.columns is None or self.walls.mirror_map is None:
+            why = "the wall meshes are not uniform, mirror-symmetric columns in x (mesh files?)"
+        elif len(np.unique(self.radii)) > 4:
+            why = f"the spheres have {len(np.unique(self.radii))} distinct radii (one table per pair of radii; at most 4)"
+        if why is not None:
+            raise SceneError(f"[walls] far_field = \"tabulated\": {why}; use far_field = \"dense\"")
+        return TabulatedWalls(self.walls, self.radii, self.dofs.level)
 
     @classmethod
     def from_scene(cls, scene: Scene, *, route: str | None = None) -> "Model":
@@ -289,6 +305,8 @@ class Model:
         wall-corrected mobility of `wallsd.walls.slit` (patches and neutrality eliminated)."""
         if self.walls is None:
             return mobility_matrix(positions, self.radii, self.dofs)
+        if self.wall_table is not None:
+            return tabulated_mobility(positions, self.radii, self.dofs, self.wall_table)
         return wall_corrected_mobility(positions, self.radii, self.dofs, self.walls)
 
     def _far_matrix(self, positions):

@@ -149,6 +149,8 @@ def make_plan(scene: Scene, *, route: str | None = None, walls=None) -> Plan:
             wall_flops = npu**3 * 2 / 3 + npu**2 * 2 * dofs.size
             wall_bytes = 8 * npu * npu * 2
         terms.append(f"patch walls ({npatch} patches, {unk}, eliminated; exact x-periodic image sums), {mode}")
+        if w.far_field == "tabulated":
+            terms.append("wall correction tabulated once per cell in (dx, y_i, y_j), averaged over the patch columns")
     n = float(dofs.size)
     flops = n * n * 10 + n**3 / 3.0 + (2 * n**3 if route == "resistance" else 0.0)
     nbytes = 8 * n * n * (3 if route == "resistance" else 2)

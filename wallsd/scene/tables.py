@@ -342,6 +342,11 @@ class Walls:
     bottom_mesh, top_mesh : str or None, patch mesh files (meshio formats, e.g. the .vtu files in
         meshes/) used instead of the generated graded meshes; give both or neither. Relative
         paths are resolved against the scene file's folder (or the working directory)
+    far_field : {"dense", "tabulated"}, how the wall correction of the far field is computed per
+        configuration: "dense" assembles the sphere-patch couplings and eliminates the patches
+        (the reference); "tabulated" (monolayers in generated walls) interpolates a table of the
+        pair correction in (dx, y_i, y_j) built once per cell, averaged over the position of the
+        pair relative to the patch columns (wallsd.walls.table)
     """
 
     height: float
@@ -356,9 +361,11 @@ class Walls:
     images: int = 0
     bottom_mesh: str | None = None
     top_mesh: str | None = None
+    far_field: str = "dense"
 
     def __post_init__(self):
         number(self.height, "[walls] height", positive=True)
+        choice(self.far_field, ("dense", "tabulated"), "[walls] far_field")
         number(self.period, "[walls] period", positive=True)
         if (self.bottom_mesh is None) != (self.top_mesh is None):
             raise SceneError("[walls]: give both bottom_mesh and top_mesh, or neither")

@@ -414,13 +414,22 @@ def sphere_patch_coupling(positions: np.ndarray, radii: np.ndarray, dofs: DofMap
     pos = np.ascontiguousarray(positions, float)
     rad = np.ascontiguousarray(radii, float)
     ir = walls.image_rules
-    Mss = np.zeros((ns, ns))
-    assemble_sphere_sphere(pos, rad, dofs.local, ir.period, ir.images, ir.nodes, ir.weights, ir.gauge, Mss)
+    Mss = sphere_sphere_block(pos, rad, dofs, walls)
     Msp = np.zeros((ns, 3 * len(rects)))
     gx, gw = _sphere_patch_rules()
     assemble_sphere_patch(pos, rad, dofs.local, rects, ys, ir.period, ir.images, ir.nodes, ir.weights, ir.gauge,
                           gx, gw, Msp)
     return Mss, Msp
+
+
+def sphere_sphere_block(positions: np.ndarray, radii: np.ndarray, dofs: DofMap, walls: SlitWalls) -> np.ndarray:
+    """(ns, ns) the x-periodic free-space DBB87 blocks of the spheres (exact image sums, the same
+    gauge as the patches)."""
+    ir = walls.image_rules
+    out = np.zeros((dofs.size, dofs.size))
+    assemble_sphere_sphere(np.ascontiguousarray(positions, float), np.ascontiguousarray(radii, float), dofs.local,
+                           ir.period, ir.images, ir.nodes, ir.weights, ir.gauge, out)
+    return out
 
 
 def _translation_rows(dofs: DofMap, comps) -> np.ndarray:
