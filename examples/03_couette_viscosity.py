@@ -44,7 +44,8 @@ def main(smoke: bool = False, out_dir: str | Path = "examples_output") -> dict:
     if smoke:
         sc = couette_cell(9, 0.4, seed=2, duration=2.0, dt=0.5, patch_size=1.5, patch_growth=1.5)
     else:  # the settings of the default `wallsd run`, to t = 1000
-        sc = couette_cell(49, 0.4, seed=1, duration=1000.0, dt=1.0, far_field_refresh=0.1, repulsion=(0.01, 227.0))
+        sc = couette_cell(49, 0.4, seed=1, duration=1000.0, dt=1.0, far_field_refresh=0.1, repulsion=(0.01, 227.0),
+                          far_field="tabulated")
     from wallsd.io.hdf5 import H5Writer
 
     model = wallsd.Model(sc)  # built once: the walls, the plan, the far-field cache

@@ -40,10 +40,16 @@ from ..hydro.linalg import cholesky_upper
 from .circulant import CirculantPatchSystem, even_system
 from .slit import SlitWalls, _translation_rows, sphere_patch_coupling, sphere_sphere_block
 
-#: Phase samples per patch column (dx spacing h/p) and Chebyshev-Lobatto nodes in y; the
-#: interpolation error they cost is measured in benchmarks/walls_table.py.
-PHASES = 8
+#: Largest dx spacing of the table [a]: p = ceil(h / PHASE_SPACING) phase samples per patch
+#: column of width h (8 at the default run's edge 0.98, 4 at 0.5); Chebyshev-Lobatto nodes in y.
+#: The interpolation error they cost is measured in benchmarks/walls_table.py (2.3e-5 and 3.1e-5
+#: of the largest mobility entry at edges 1 and 0.5).
+PHASE_SPACING = 0.125
 Y_NODES = 64
+
+
+def phases_for(walls: SlitWalls) -> int:
+    return max(2, int(np.ceil(walls.cell.period / walls.columns.n / PHASE_SPACING - 1e-9)))
 
 
 def chebyshev_nodes(lo: float, hi: float, n: int) -> np.ndarray:
@@ -76,13 +82,14 @@ def _system(walls: SlitWalls) -> CirculantPatchSystem:
     return even_system(walls.columns, walls.column_block, walls.mirror_pairs, Be)
 
 
-def build_table(walls: SlitWalls, a_t: float, a_s: float, level: str = "FTS", *, phases: int = PHASES,
+def build_table(walls: SlitWalls, a_t: float, a_s: float, level: str = "FTS", *, phases: int | None = None,
                 y_nodes: int = Y_NODES) -> WallTable:
     """The phase-averaged wall correction of (target radius a_t, source radius a_s) pairs."""
     if walls.columns is None or walls.mirror_map is None:
         raise MeshError("a wall table needs meshes of uniform, mirror-symmetric columns (the generated ones)")
     system = _system(walls)
-    n, p = walls.columns.n, int(phases)
+    n = walls.columns.n
+    p = phases_for(walls) if phases is None else int(phases)
     h = walls.cell.period / n
     H = walls.cell.height
     reps, cols, scale = walls.mirror_reduction
@@ -194,7 +201,7 @@ class TabulatedWalls:
     """The monolayer wall correction of one set of walls for the radii of a scene, tabulated
     (`build_table`) per ordered pair of distinct radii, built on first use."""
 
-    def __init__(self, walls: SlitWalls, radii, level: str = "FTS", *, phases: int = PHASES,
+    def __init__(self, walls: SlitWalls, radii, level: str = "FTS", *, phases: int | None = None,
                  y_nodes: int = Y_NODES):
         self.walls = walls
         self.level = level
