@@ -37,8 +37,10 @@ from numba import njit, prange
 from ..dofs import DofMap
 from ..errors import MeshError, SolverError
 from ..hydro.linalg import cholesky_upper
+from .._kernels.slit import assemble_sphere_sphere
 from .circulant import CirculantPatchSystem, even_system
-from .slit import SlitWalls, _translation_rows, sphere_patch_coupling, sphere_sphere_block
+from .images import ImageRules
+from .slit import SlitWalls, _translation_rows, sphere_patch_coupling
 
 #: Largest dx spacing of the table [a]: p = ceil(h / PHASE_SPACING) phase samples per patch
 #: column of width h (8 at the default run's edge 0.98, 4 at 0.5); Chebyshev-Lobatto nodes in y.
@@ -164,21 +166,30 @@ def _y_stencil(y, nodes, w):
     return j0
 
 
+@njit(cache=True)
+def _balanced(k, n):
+    return k // 2 if k % 2 == 0 else n - 1 - k // 2
+
+
 @njit(cache=True, parallel=True)
-def interpolate_pairs(pos_t, pos_s, L, spacing, ys, values, out):
-    """out (Nt m, Ns m) = T interpolated at every pair (target i, source j), dx = x_i - x_j mod L."""
+def interpolate_pairs(pos_t, pos_s, L, spacing, ys, values, symmetric, out):
+    """out (Nt m, Ns m) = T interpolated at every pair (target i, source j), dx = x_i - x_j mod L.
+    ``symmetric`` (pos_t is pos_s, one radius): pairs j >= i only, the block (j, i) = (i, j)^T
+    (T(-dx, y_j, y_i) = T(dx, y_i, y_j)^T)."""
     Nt = pos_t.shape[0]
     Ns = pos_s.shape[0]
     nu = values.shape[0]
     m = values.shape[3]
     nodes_u = np.arange(4) * 1.0
-    for i in prange(Nt):
+    for k in prange(Nt):
+        i = _balanced(k, Nt)
         wu = np.empty(4)
         wy = np.empty(4)
         wz = np.empty(4)
         acc = np.empty((m, m))
         ji = _y_stencil(pos_t[i, 1], ys, wy)
-        for j in range(Ns):
+        j0 = i if symmetric else 0
+        for j in range(j0, Ns):
             jj = _y_stencil(pos_s[j, 1], ys, wz)
             u = ((pos_t[i, 0] - pos_s[j, 0]) % L) / spacing
             u0 = int(np.floor(u)) - 1
@@ -187,14 +198,93 @@ def interpolate_pairs(pos_t, pos_s, L, spacing, ys, values, out):
             for a in range(4):
                 ua = (u0 + a) % nu
                 for b in range(4):
+                    wab = wu[a] * wy[b]
                     for c in range(4):
-                        w = wu[a] * wy[b] * wz[c]
+                        w = wab * wz[c]
                         for p in range(m):
                             for q in range(m):
                                 acc[p, q] += w * values[ua, ji + b, jj + c, p, q]
             for p in range(m):
                 for q in range(m):
                     out[i * m + p, j * m + q] = acc[p, q]
+                    if symmetric:
+                        out[j * m + q, i * m + p] = acc[p, q]
+
+
+#: Grid of the spheres' image remainder (the exact periodic sum beyond the three nearest
+#: images, smooth: its singularities are 1.5 L away): points per period in x0 (even, so that no
+#: node is at r = 0, where the difference of the two sums is 0/0) and the same spacing in
+#: y_i - y_j.
+REMAINDER_POINTS = 24
+
+
+def window_rules(walls: SlitWalls) -> ImageRules:
+    """The walls' image rules cut to the three nearest images (the minimum one and one on each
+    side), without the tail: the explicit part of the spheres' blocks on the tabulated route."""
+    ir = walls.image_rules
+    nodes = np.zeros((2, 1, 1))  # K <= 0: no tail terms
+    return ImageRules(ir.period, 1, nodes, np.zeros_like(nodes), ir.gauge)
+
+
+@dataclass(frozen=True, eq=False)
+class RemainderTable:
+    """R (nx, ny, m, m) on x0 = xs (the minimum-image x separation, -L/2..L/2) and dy = ds: the
+    spheres' exact periodic blocks minus those of the three nearest images (monolayer, dz = 0)."""
+
+    xs: np.ndarray
+    ds: np.ndarray
+    values: np.ndarray
+
+
+def build_remainder(walls: SlitWalls, a_t: float, a_s: float, level: str = "FTS") -> RemainderTable:
+    L, H = walls.cell.period, walls.cell.height
+    nx = REMAINDER_POINTS
+    # the end nodes a hair inside: a probe at exactly +L/2 would take -L/2 as its minimum image
+    xs = np.linspace(-0.5 * L, 0.5 * L, nx) * (1.0 - 1e-12)
+    dmax = max(H - a_t - a_s, 1e-3)
+    nd = max(4, int(np.ceil(2 * dmax / (L / REMAINDER_POINTS))) + 1)
+    ds = np.linspace(-dmax, dmax, nd)
+    pos = np.zeros((2 * nx * nd, 3))
+    pos[1::2, 0] = np.repeat(xs, nd)  # pairs (source at 0, target at (x0, dy))
+    pos[1::2, 1] = np.tile(ds, nx)
+    pos[:, 1] += dmax + a_s  # both inside the gap
+    d = DofMap(2, level, "monolayer")
+    m = d.per_sphere
+    exact, win = walls.image_rules, window_rules(walls)
+    values = np.zeros((nx * nd, m, m))
+    rad = np.array([a_s, a_t])
+    for k in range(nx * nd):
+        pr = np.ascontiguousarray(pos[2 * k:2 * k + 2])
+        blk = []
+        for ir in (exact, win):
+            out = np.zeros((2 * m, 2 * m))
+            assemble_sphere_sphere(pr, rad, d.local, ir.period, ir.images, ir.nodes, ir.weights, ir.gauge, out)
+            blk.append(out[m:, :m])  # target (row) 1, source (column) 0
+        values[k] = blk[0] - blk[1]
+    return RemainderTable(xs, ds, values.reshape(nx, nd, m, m))
+
+
+@njit(cache=True, parallel=True)
+def interpolate_remainder(pos_t, pos_s, L, xs, ds, values, out):
+    """out (Nt m, Ns m) += R at every pair (target i, source j): x0 the minimum-image x
+    separation, dy = y_i - y_j."""
+    Nt = pos_t.shape[0]
+    Ns = pos_s.shape[0]
+    m = values.shape[2]
+    for i in prange(Nt):
+        wx = np.empty(4)
+        wd = np.empty(4)
+        for j in range(Ns):
+            dx = pos_t[i, 0] - pos_s[j, 0]
+            x0 = dx - np.floor(dx / L + 0.5) * L
+            jx = _y_stencil(x0, xs, wx)
+            jd = _y_stencil(pos_t[i, 1] - pos_s[j, 1], ds, wd)
+            for a in range(4):
+                for b in range(4):
+                    w = wx[a] * wd[b]
+                    for p in range(m):
+                        for q in range(m):
+                            out[i * m + p, j * m + q] += w * values[jx + a, jd + b, p, q]
 
 
 class TabulatedWalls:
@@ -208,6 +298,8 @@ class TabulatedWalls:
         self.radius_values, self.classes = np.unique(np.asarray(radii, float), return_inverse=True)
         self.phases, self.y_nodes = phases, y_nodes
         self._tables: dict = {}
+        self._remainders: dict = {}
+        self._window = window_rules(walls)
 
     def table(self, a: int, b: int) -> WallTable:
         if (a, b) not in self._tables:
@@ -215,30 +307,63 @@ class TabulatedWalls:
                                                self.level, phases=self.phases, y_nodes=self.y_nodes)
         return self._tables[(a, b)]
 
-    def correction(self, positions: np.ndarray, dofs: DofMap) -> np.ndarray:
-        """The interpolated wall correction C (ns, ns) of a monolayer configuration."""
-        pos = np.ascontiguousarray(positions, float)
-        m = dofs.per_sphere
-        out = np.zeros((dofs.size, dofs.size))
+    def remainder(self, a: int, b: int) -> RemainderTable:
+        if (a, b) not in self._remainders:
+            self._remainders[(a, b)] = build_remainder(self.walls, float(self.radius_values[a]),
+                                                       float(self.radius_values[b]), self.level)
+        return self._remainders[(a, b)]
+
+    def _pairs(self):
         idx = [np.nonzero(self.classes == c)[0] for c in range(len(self.radius_values))]
         for a, ia in enumerate(idx):
             for b, ib in enumerate(idx):
-                if len(ia) == 0 or len(ib) == 0:
-                    continue
-                t = self.table(a, b)
-                blk = np.zeros((len(ia) * m, len(ib) * m))
-                interpolate_pairs(np.ascontiguousarray(pos[ia]), np.ascontiguousarray(pos[ib]), t.period, t.spacing,
-                                  t.ys, t.values, blk)
-                ra = (ia[:, None] * m + np.arange(m)).ravel()
-                rb = (ib[:, None] * m + np.arange(m)).ravel()
-                out[np.ix_(ra, rb)] = blk
+                if len(ia) and len(ib):
+                    yield a, ia, b, ib
+
+    def sphere_blocks(self, positions: np.ndarray, radii: np.ndarray, dofs: DofMap) -> np.ndarray:
+        """The spheres' exact periodic free-space blocks (ns, ns): the three nearest images of each
+        pair explicitly, the rest interpolated (`build_remainder`)."""
+        pos = np.ascontiguousarray(positions, float)
+        ir = self._window
+        out = np.zeros((dofs.size, dofs.size))
+        assemble_sphere_sphere(pos, np.ascontiguousarray(radii, float), dofs.local, ir.period, ir.images, ir.nodes,
+                               ir.weights, ir.gauge, out)
+        m = dofs.per_sphere
+        for a, ia, b, ib in self._pairs():
+            t = self.remainder(a, b)
+            blk = np.zeros((len(ia) * m, len(ib) * m))
+            interpolate_remainder(np.ascontiguousarray(pos[ia]), np.ascontiguousarray(pos[ib]), self.walls.cell.period,
+                                  t.xs, t.ds, t.values, blk)
+            _scatter(out, ia, ib, m, blk)
         return out
+
+    def correction(self, positions: np.ndarray, dofs: DofMap) -> np.ndarray:
+        """The interpolated wall correction C (ns, ns) of a monolayer configuration."""
+        pos = np.ascontiguousarray(positions, float)
+        out = np.zeros((dofs.size, dofs.size))
+        for a, ia, b, ib in self._pairs():
+            t = self.table(a, b)
+            blk = np.zeros((len(ia) * dofs.per_sphere, len(ib) * dofs.per_sphere))
+            interpolate_pairs(np.ascontiguousarray(pos[ia]), np.ascontiguousarray(pos[ib]), t.period, t.spacing,
+                              t.ys, t.values, a == b, blk)
+            _scatter(out, ia, ib, dofs.per_sphere, blk)
+        return out
+
+
+def _scatter(out, ia, ib, m, blk):
+    """out[rows of spheres ia, columns of spheres ib] += blk."""
+    if len(ia) * m == out.shape[0] and len(ib) * m == out.shape[1]:
+        out += blk  # one class of radii: the spheres in order
+        return
+    ra = (ia[:, None] * m + np.arange(m)).ravel()
+    rb = (ib[:, None] * m + np.arange(m)).ravel()
+    out[np.ix_(ra, rb)] += blk
 
 
 def tabulated_mobility(positions: np.ndarray, radii: np.ndarray, dofs: DofMap, tables: TabulatedWalls) -> np.ndarray:
     """The spheres' wall-corrected mobility with the tabulated wall correction: the exact periodic
     free-space blocks minus the interpolated correction; symmetric, checked positive definite."""
-    M = sphere_sphere_block(positions, radii, dofs, tables.walls) - tables.correction(positions, dofs)
+    M = tables.sphere_blocks(positions, radii, dofs) - tables.correction(positions, dofs)
     M = 0.5 * (M + M.T)
     try:
         cholesky_upper(M)
