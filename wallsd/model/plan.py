@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
 
 from ..dofs import DofMap
 from ..scene import Scene, is_monolayer
@@ -149,8 +150,16 @@ def make_plan(scene: Scene, *, route: str | None = None, walls=None) -> Plan:
             wall_flops = npu**3 * 2 / 3 + npu**2 * 2 * dofs.size
             wall_bytes = 8 * npu * npu * 2
         terms.append(f"patch walls ({npatch} patches, {unk}, eliminated; exact x-periodic image sums), {mode}")
-        if w.far_field == "tabulated":
-            terms.append("wall correction tabulated once per cell in (dx, y_i, y_j), averaged over the patch columns")
+        if w.far_field == "tabulated" and sw.columns is not None:
+            from ..walls.table import Y_NODES, phases_for
+
+            p = phases_for(sw)
+            nr = len(np.unique(scene.spheres.radii))
+            rows = p * Y_NODES * dofs.per_sphere
+            table_bytes = 8.0 * sw.columns.n * rows * rows / p * nr * nr
+            wall_bytes += table_bytes + 16.0 * (sw.columns.n / 2 + 1) * (n_unk / sw.columns.n) * rows * 2
+            terms.append(f"wall correction tabulated once per cell in (dx, y_i, y_j), averaged over the patch "
+                         f"columns ({nr * nr} table(s) of {table_bytes / nr / nr / 2**20:.0f} MiB)")
     n = float(dofs.size)
     flops = n * n * 10 + n**3 / 3.0 + (2 * n**3 if route == "resistance" else 0.0)
     nbytes = 8 * n * n * (3 if route == "resistance" else 2)
