@@ -96,60 +96,41 @@ def cell():
     return walls.image_rules, np.ascontiguousarray(rects[sel]), np.ascontiguousarray(ys[sel]), pos, rad, gx, gw
 
 
-def test_patch_patch_sums_equal_brute_force(cell):
-    rules, R, Y, _, _, gx, gw = cell
-
-    def f(ir):
-        out = np.zeros((3 * len(R),) * 2)
-        assemble_patch_patch(R, Y, ir.period, ir.images, ir.nodes, ir.weights, ir.gauge, gx, gw, out, 0)
-        return out
-
-    ref = _brute(f, rules)
-    assert np.abs(f(rules) - ref).max() < 1e-10 * np.abs(ref).max()
-
-
-def test_sphere_patch_sums_equal_brute_force(cell):
-    rules, R, Y, pos, rad, gx, gw = cell
+def _kernel(which, cell, pos=None):
+    """The image-summed blocks of one kernel as a function of the image rules."""
+    _, R, Y, p0, rad, gx, gw = cell
+    pos = p0 if pos is None else pos
     local = np.arange(11)
 
     def f(ir):
-        out = np.zeros((11 * len(pos), 3 * len(R)))
-        assemble_sphere_patch(pos, rad, local, R, Y, ir.period, ir.images, ir.nodes, ir.weights, ir.gauge,
-                              gx, gw, out)
+        if which == "patch-patch":
+            out = np.zeros((3 * len(R),) * 2)
+            assemble_patch_patch(R, Y, ir.period, ir.images, ir.nodes, ir.weights, ir.gauge, gx, gw, out, 0)
+        elif which == "sphere-patch":
+            out = np.zeros((11 * len(pos), 3 * len(R)))
+            assemble_sphere_patch(pos, rad, local, R, Y, ir.period, ir.images, ir.nodes, ir.weights, ir.gauge,
+                                  gx, gw, out)
+        else:  # full FTS sphere-sphere blocks, unequal radii, self images included
+            out = np.zeros((11 * len(pos),) * 2)
+            assemble_sphere_sphere(pos, rad, local, ir.period, ir.images, ir.nodes, ir.weights, ir.gauge, out)
         return out
 
-    ref = _brute(f, rules)
-    assert np.abs(f(rules) - ref).max() < 1e-10 * np.abs(ref).max()
+    return f
 
 
-def test_sphere_sphere_sums_equal_brute_force(cell):
-    """Full FTS blocks, unequal radii, self images included."""
-    rules, _, _, pos, rad, _, _ = cell
-    local = np.arange(11)
-
-    def f(ir):
-        out = np.zeros((11 * len(pos),) * 2)
-        assemble_sphere_sphere(pos, rad, local, ir.period, ir.images, ir.nodes, ir.weights, ir.gauge, out)
-        return out
-
-    ref = _brute(f, rules)
-    assert np.abs(f(rules) - ref).max() < 1e-10 * np.abs(ref).max()
+@pytest.mark.parametrize("which", ["patch-patch", "sphere-patch", "sphere-sphere"])
+def test_sums_equal_brute_force(cell, which):
+    f = _kernel(which, cell)
+    ref = _brute(f, cell[0])
+    assert np.abs(f(cell[0]) - ref).max() < 1e-10 * np.abs(ref).max()
 
 
 def test_sums_are_periodic(cell):
     """A sphere moved by whole periods gives the same blocks (the minimum image is found)."""
-    rules, R, Y, pos, rad, gx, gw = cell
-    local = np.arange(11)
-
-    def f(p):
-        out = np.zeros((11 * len(p), 3 * len(R)))
-        assemble_sphere_patch(p, rad, local, R, Y, rules.period, rules.images, rules.nodes, rules.weights,
-                              rules.gauge, gx, gw, out)
-        return out
-
+    pos = cell[3]
     moved = pos.copy()
     moved[:, 0] += np.array([3, -7, 12]) * L
-    a, b = f(pos), f(moved)
+    a, b = _kernel("sphere-patch", cell)(cell[0]), _kernel("sphere-patch", cell, moved)(cell[0])
     assert np.abs(a - b).max() < 1e-12 * np.abs(a).max()
 
 

@@ -164,6 +164,12 @@ def patch_pair_sum(P, yP, Q, yQ, L, images, nodes, weights, gauge, gx, gw, acc, 
     _regularise(acc, hsum, gauge)
 
 
+@njit(cache=True)
+def _patch_scratch(nt):
+    """Scratch arrays of `patch_pair_sum` for image windows of up to nt terms."""
+    return np.empty((3, 3)), np.empty(4), np.empty(3), np.empty((3, 3)), np.empty(nt), np.empty(nt)
+
+
 @njit(cache=True, parallel=True)
 def assemble_patch_patch(rects, ys, L, images, nodes, weights, gauge, gx, gw, out, r0):
     """out[r0 + 3p + i, r0 + 3q + j] = the image-summed patch-patch blocks (`patch_pair_sum`).
@@ -173,12 +179,7 @@ def assemble_patch_patch(rects, ys, L, images, nodes, weights, gauge, gx, gw, ou
     nt = 1 + 2 * (nodes.shape[0] - 1) + 2 * (nodes.shape[1] - 1)
     for k in prange(P):
         p = _balanced_row(k, P)
-        acc = np.empty((3, 3))
-        Qs = np.empty(4)
-        r = np.empty(3)
-        t = np.empty((3, 3))
-        ts = np.empty(nt)
-        ws = np.empty(nt)
+        acc, Qs, r, t, ts, ws = _patch_scratch(nt)
         for q in range(p, P):
             patch_pair_sum(rects[p], ys[p], rects[q], ys[q], L, images, nodes, weights, gauge, gx, gw, acc, Qs,
                            r, t, ts, ws)
@@ -195,12 +196,7 @@ def assemble_patch_columns(rects, ys, src, L, images, nodes, weights, gauge, gx,
     P = rects.shape[0]
     nt = 1 + 2 * (nodes.shape[0] - 1) + 2 * (nodes.shape[1] - 1)
     for p in prange(P):
-        acc = np.empty((3, 3))
-        Qs = np.empty(4)
-        r = np.empty(3)
-        t = np.empty((3, 3))
-        ts = np.empty(nt)
-        ws = np.empty(nt)
+        acc, Qs, r, t, ts, ws = _patch_scratch(nt)
         for k in range(src.shape[0]):
             q = src[k]
             patch_pair_sum(rects[p], ys[p], rects[q], ys[q], L, images, nodes, weights, gauge, gx, gw, acc, Qs,

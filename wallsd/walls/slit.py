@@ -467,14 +467,16 @@ def wall_corrected_mobility(positions: np.ndarray, radii: np.ndarray, dofs: DofM
         Mss, Msp = sphere_patch_coupling(positions, radii, dofs, walls)
         system = walls.patch_system
         comps = (0, 1, 2)
-    Meff = Mss - system.eliminate(Msp, _translation_rows(dofs, comps))
-    Meff = 0.5 * (Meff + Meff.T)
+    return checked_mobility(Mss - system.eliminate(Msp, _translation_rows(dofs, comps)),
+                            f"the wall discretisation is not consistent for this configuration ({walls.n_patches} "
+                            "patches); refine the patches or widen the near region")
+
+
+def checked_mobility(M: np.ndarray, advice: str) -> np.ndarray:
+    """M symmetrised, or a SolverError (with ``advice``) when it is not positive definite."""
+    M = 0.5 * (M + M.T)
     try:
-        cholesky_upper(Meff)
+        cholesky_upper(M)
     except np.linalg.LinAlgError:
-        raise SolverError(
-            "the wall-corrected mobility is not positive definite: the wall discretisation is not "
-            f"consistent for this configuration ({walls.n_patches} patches); refine the patches or widen "
-            "the near region"
-        ) from None
-    return Meff
+        raise SolverError(f"the wall-corrected mobility is not positive definite: {advice}") from None
+    return M

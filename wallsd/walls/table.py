@@ -35,12 +35,11 @@ import scipy.linalg as sla
 from numba import njit, prange
 
 from ..dofs import DofMap
-from ..errors import MeshError, SolverError
-from ..hydro.linalg import cholesky_upper
+from ..errors import MeshError
 from .._kernels.slit import assemble_sphere_sphere
 from .circulant import CirculantPatchSystem, even_system
 from .images import ImageRules
-from .slit import SlitWalls, _translation_rows, sphere_patch_coupling
+from .slit import SlitWalls, _translation_rows, checked_mobility, sphere_patch_coupling
 
 #: Largest dx spacing of the table [a]: p = ceil(h / PHASE_SPACING) phase samples per patch
 #: column of width h (8 at the default run's edge 0.98, 4 at 0.5); Chebyshev-Lobatto nodes in y.
@@ -363,12 +362,6 @@ def _scatter(out, ia, ib, m, blk):
 def tabulated_mobility(positions: np.ndarray, radii: np.ndarray, dofs: DofMap, tables: TabulatedWalls) -> np.ndarray:
     """The spheres' wall-corrected mobility with the tabulated wall correction: the exact periodic
     free-space blocks minus the interpolated correction; symmetric, checked positive definite."""
-    M = tables.sphere_blocks(positions, radii, dofs) - tables.correction(positions, dofs)
-    M = 0.5 * (M + M.T)
-    try:
-        cholesky_upper(M)
-    except np.linalg.LinAlgError:
-        raise SolverError(
-            "the tabulated wall-corrected mobility is not positive definite for this configuration; use "
-            "[walls] far_field = \"dense\", or refine the patches") from None
-    return M
+    return checked_mobility(tables.sphere_blocks(positions, radii, dofs) - tables.correction(positions, dofs),
+                            "the tabulated wall correction does not fit this configuration; use [walls] far_field = "
+                            "\"dense\", or refine the patches")
