@@ -85,3 +85,16 @@ def test_model_uses_the_table_and_refuses_scenes_it_cannot_serve():
         wallsd.Model(_scene(off_plane.tolist()))
     with pytest.raises(SceneError, match="far_field"):
         _scene(POS[:2].tolist(), far_field="table")
+
+
+def test_spheres_own_blocks_equal_the_exact_sums(walls):
+    """On the tabulated route the spheres' periodic free-space blocks are the minimum image plus an
+    interpolated remainder; they must equal the exact sums of the dense route (1e-6 of the largest
+    entry; measured 8e-8 in the classic cell), also for two radii."""
+    from wallsd.walls.slit import sphere_sphere_block
+
+    for rad in (np.ones(len(POS)), np.array([1.0, 0.6, 1.0, 0.6])):
+        d = DofMap(len(POS), "FTS", "monolayer")
+        tw = TabulatedWalls(walls, rad)
+        ref = sphere_sphere_block(POS, rad, d, walls)
+        assert np.abs(tw.sphere_blocks(POS, rad, d) - ref).max() < 1e-6 * np.abs(ref).max()

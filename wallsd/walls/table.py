@@ -170,6 +170,17 @@ def _balanced(k, n):
     return k // 2 if k % 2 == 0 else n - 1 - k // 2
 
 
+@njit(cache=True)
+def _stencils(pos, ys):
+    """(N,) first node and (N, 4) cubic weights of each sphere's y on the nodes ys."""
+    N = pos.shape[0]
+    j0 = np.empty(N, dtype=np.int64)
+    w = np.empty((N, 4))
+    for i in range(N):
+        j0[i] = _y_stencil(pos[i, 1], ys, w[i])
+    return j0, w
+
+
 @njit(cache=True, parallel=True)
 def interpolate_pairs(pos_t, pos_s, L, spacing, ys, values, symmetric, out):
     """out (Nt m, Ns m) = T interpolated at every pair (target i, source j), dx = x_i - x_j mod L.
@@ -179,56 +190,61 @@ def interpolate_pairs(pos_t, pos_s, L, spacing, ys, values, symmetric, out):
     Ns = pos_s.shape[0]
     nu = values.shape[0]
     m = values.shape[3]
+    mm = m * m
+    flat = values.reshape(nu, values.shape[1], values.shape[2], mm)
+    jt, wt = _stencils(pos_t, ys)
+    js, ws = _stencils(pos_s, ys)
     nodes_u = np.arange(4) * 1.0
     for k in prange(Nt):
         i = _balanced(k, Nt)
         wu = np.empty(4)
-        wy = np.empty(4)
-        wz = np.empty(4)
-        acc = np.empty((m, m))
-        ji = _y_stencil(pos_t[i, 1], ys, wy)
+        acc = np.empty(mm)
+        ji = jt[i]
         j0 = i if symmetric else 0
         for j in range(j0, Ns):
-            jj = _y_stencil(pos_s[j, 1], ys, wz)
+            jj = js[j]
             u = ((pos_t[i, 0] - pos_s[j, 0]) % L) / spacing
             u0 = int(np.floor(u)) - 1
             _lagrange4(u - u0, nodes_u, 0, wu)
-            acc[:, :] = 0.0
+            acc[:] = 0.0
             for a in range(4):
                 ua = (u0 + a) % nu
                 for b in range(4):
-                    wab = wu[a] * wy[b]
+                    wab = wu[a] * wt[i, b]
                     for c in range(4):
-                        w = wab * wz[c]
-                        for p in range(m):
-                            for q in range(m):
-                                acc[p, q] += w * values[ua, ji + b, jj + c, p, q]
+                        w = wab * ws[j, c]
+                        row = flat[ua, ji + b, jj + c]
+                        for e in range(mm):
+                            acc[e] += w * row[e]
             for p in range(m):
                 for q in range(m):
-                    out[i * m + p, j * m + q] = acc[p, q]
+                    out[i * m + p, j * m + q] = acc[p * m + q]
                     if symmetric:
-                        out[j * m + q, i * m + p] = acc[p, q]
+                        out[j * m + q, i * m + p] = acc[p * m + q]
 
 
-#: Grid of the spheres' image remainder (the exact periodic sum beyond the three nearest
-#: images, smooth: its singularities are 1.5 L away): points per period in x0 (even, so that no
-#: node is at r = 0, where the difference of the two sums is 0/0) and the same spacing in
-#: y_i - y_j.
-REMAINDER_POINTS = 24
+#: Grid of the spheres' image remainder (the exact periodic sum beyond the images of `WINDOW`,
+#: smooth on |x0| <= L/2: its nearest singularity is L/2 away): points per period in x0 (even, so
+#: that no node is at r = 0, where the difference of the two sums is 0/0) and the same spacing
+#: in y_i - y_j. Measured: 8e-8 of the largest mobility entry in the classic cell.
+REMAINDER_POINTS = 64
+#: Images on each side of the minimum one summed explicitly on the tabulated route (the remainder
+#: is smooth on |x0| <= L/2 for any window; 0 leaves its nearest singularity L/2 away).
+WINDOW = 0
 
 
 def window_rules(walls: SlitWalls) -> ImageRules:
-    """The walls' image rules cut to the three nearest images (the minimum one and one on each
-    side), without the tail: the explicit part of the spheres' blocks on the tabulated route."""
+    """The walls' image rules cut to the minimum image (and `WINDOW` more on each side), without
+    the tail: the explicit part of the spheres' blocks on the tabulated route."""
     ir = walls.image_rules
-    nodes = np.zeros((2, 1, 1))  # K <= 0: no tail terms
-    return ImageRules(ir.period, 1, nodes, np.zeros_like(nodes), ir.gauge)
+    nodes = np.zeros((WINDOW + 1, 1, 1))  # K <= 0: no tail terms
+    return ImageRules(ir.period, WINDOW, nodes, np.zeros_like(nodes), ir.gauge)
 
 
 @dataclass(frozen=True, eq=False)
 class RemainderTable:
     """R (nx, ny, m, m) on x0 = xs (the minimum-image x separation, -L/2..L/2) and dy = ds: the
-    spheres' exact periodic blocks minus those of the three nearest images (monolayer, dz = 0)."""
+    spheres' exact periodic blocks minus those of the explicit window (monolayer, dz = 0)."""
 
     xs: np.ndarray
     ds: np.ndarray
@@ -320,8 +336,8 @@ class TabulatedWalls:
                     yield a, ia, b, ib
 
     def sphere_blocks(self, positions: np.ndarray, radii: np.ndarray, dofs: DofMap) -> np.ndarray:
-        """The spheres' exact periodic free-space blocks (ns, ns): the three nearest images of each
-        pair explicitly, the rest interpolated (`build_remainder`)."""
+        """The spheres' exact periodic free-space blocks (ns, ns): the minimum image of each pair
+        explicitly, the rest interpolated (`build_remainder`)."""
         pos = np.ascontiguousarray(positions, float)
         ir = self._window
         out = np.zeros((dofs.size, dofs.size))
