@@ -98,3 +98,17 @@ def test_spheres_own_blocks_equal_the_exact_sums(walls):
         tw = TabulatedWalls(walls, rad)
         ref = sphere_sphere_block(POS, rad, d, walls)
         assert np.abs(tw.sphere_blocks(POS, rad, d) - ref).max() < 1e-6 * np.abs(ref).max()
+
+
+def test_tables_are_cached_on_disk(tmp_path, monkeypatch, walls):
+    """A second set of tables for the same walls and radii is read from the cache folder and is
+    the same; other radii make another entry."""
+    monkeypatch.setenv("WALLSD_CACHE_DIR", str(tmp_path))
+    rad = np.ones(len(POS))
+    a = TabulatedWalls(walls, rad).table(0, 0)
+    files = list(tmp_path.glob("patch_table_*.npz"))
+    assert len(files) == 1
+    b = TabulatedWalls(walls, rad).table(0, 0)
+    assert np.array_equal(a.values, b.values) and np.array_equal(a.ys, b.ys)
+    TabulatedWalls(walls, 0.9 * rad).table(0, 0)
+    assert len(list(tmp_path.glob("patch_table_*.npz"))) == 2

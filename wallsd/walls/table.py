@@ -28,7 +28,10 @@ interpolations instead of the coupling assembly and the (6N)^2 x patch-unknowns 
 
 from __future__ import annotations
 
+import hashlib
+import os
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import scipy.linalg as sla
@@ -37,6 +40,7 @@ from numba import njit, prange
 from ..dofs import DofMap
 from ..errors import MeshError
 from .._kernels.slit import assemble_sphere_sphere
+from . import cache
 from .circulant import CirculantPatchSystem, even_system
 from .images import ImageRules
 from .slit import SlitWalls, _translation_rows, checked_mobility, sphere_patch_coupling
@@ -69,6 +73,35 @@ class WallTable:
     ys: np.ndarray
     values: np.ndarray
     local: np.ndarray
+
+
+_TABLE_SOURCE = hashlib.sha1(Path(__file__).read_bytes()).hexdigest()[:12]
+
+
+def _cached_table(walls: SlitWalls, a_t: float, a_s: float, level: str, phases, y_nodes) -> WallTable:
+    d = cache.cache_dir()
+    key = hashlib.sha1(f"{walls._cache_key('table')}|{a_t!r}|{a_s!r}|{level}|{phases}|{y_nodes}|{_TABLE_SOURCE}"
+                       .encode()).hexdigest()[:20]
+    path = None if d is None else d / f"patch_table_{key}.npz"  # counted and pruned with the patch systems
+    if path is not None and path.is_file():
+        try:
+            with np.load(path) as z:
+                t = WallTable(float(z["period"]), float(z["spacing"]), z["ys"], z["values"], z["local"])
+            cache.touch(path)
+            return t
+        except Exception:
+            pass  # unreadable entry: rebuild and overwrite
+    t = build_table(walls, a_t, a_s, level, phases=phases, y_nodes=y_nodes)
+    if path is not None and t.values.nbytes <= cache.max_bytes():
+        try:
+            d.mkdir(parents=True, exist_ok=True)
+            tmp = path.with_name(path.name + f".{os.getpid()}.tmp.npz")
+            np.savez(tmp, period=t.period, spacing=t.spacing, ys=t.ys, values=t.values, local=t.local)
+            os.replace(tmp, path)
+            cache.prune(d, keep=path)
+        except OSError:
+            pass  # a read-only or full cache folder only costs time
+    return t
 
 
 def _system(walls: SlitWalls) -> CirculantPatchSystem:
@@ -317,9 +350,12 @@ class TabulatedWalls:
         self._window = window_rules(walls)
 
     def table(self, a: int, b: int) -> WallTable:
+        """The table of (target radius class a, source class b): from memory, from the on-disk cache
+        (`wallsd.walls.cache`, keyed by the walls, the radii, the level, the grid and the sources
+        of the kernels), or built and written there."""
         if (a, b) not in self._tables:
-            self._tables[(a, b)] = build_table(self.walls, float(self.radius_values[a]), float(self.radius_values[b]),
-                                               self.level, phases=self.phases, y_nodes=self.y_nodes)
+            at, bs = float(self.radius_values[a]), float(self.radius_values[b])
+            self._tables[(a, b)] = _cached_table(self.walls, at, bs, self.level, self.phases, self.y_nodes)
         return self._tables[(a, b)]
 
     def remainder(self, a: int, b: int) -> RemainderTable:
