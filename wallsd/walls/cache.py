@@ -2,7 +2,8 @@
 
 Factoring a wall's patch block costs seconds to minutes and depends only on the walls (patches,
 period, images, quadrature and the kernel sources), so `wallsd.slit` keeps the factors on disk
-and reuses them across runs. This module owns the folder and its size bound:
+and reuses them across runs; the tabulated wall corrections of `wallsd.walls.table`
+(``patch_table_*.npz``) are kept there too. This module owns the folder and its size bound:
 
 * folder: ``$WALLSD_CACHE_DIR``, else ``$XDG_CACHE_HOME/wallsd``, else ``~/.cache/wallsd``;
   ``WALLSD_CACHE_DIR=off`` (or ``none``, ``0``, empty) turns the cache off;
