@@ -407,19 +407,23 @@ def sphere_patch_coupling(positions: np.ndarray, radii: np.ndarray, dofs: DofMap
                           patches: np.ndarray | None = None):
     """(sphere-sphere block (ns, ns), sphere-patch block (ns, 3P)), periodic images included;
     ``patches`` (indices) restricts the columns to those patches (in that order)."""
+    return (sphere_sphere_block(positions, radii, dofs, walls),
+            sphere_patch_block(positions, radii, dofs, walls, patches))
+
+
+def sphere_patch_block(positions: np.ndarray, radii: np.ndarray, dofs: DofMap, walls: SlitWalls,
+                       patches: np.ndarray | None = None) -> np.ndarray:
+    """(ns, 3P) the spheres' rows for the patch forces (exact image sums); ``patches`` (indices)
+    restricts the columns to those patches (in that order)."""
     rects, ys = walls.patch_arrays()
     if patches is not None:
         rects, ys = np.ascontiguousarray(rects[patches]), np.ascontiguousarray(ys[patches])
-    ns = dofs.size
-    pos = np.ascontiguousarray(positions, float)
-    rad = np.ascontiguousarray(radii, float)
     ir = walls.image_rules
-    Mss = sphere_sphere_block(pos, rad, dofs, walls)
-    Msp = np.zeros((ns, 3 * len(rects)))
+    Msp = np.zeros((dofs.size, 3 * len(rects)))
     gx, gw = _sphere_patch_rules()
-    assemble_sphere_patch(pos, rad, dofs.local, rects, ys, ir.period, ir.images, ir.nodes, ir.weights, ir.gauge,
-                          gx, gw, Msp)
-    return Mss, Msp
+    assemble_sphere_patch(np.ascontiguousarray(positions, float), np.ascontiguousarray(radii, float), dofs.local,
+                          rects, ys, ir.period, ir.images, ir.nodes, ir.weights, ir.gauge, gx, gw, Msp)
+    return Msp
 
 
 def sphere_sphere_block(positions: np.ndarray, radii: np.ndarray, dofs: DofMap, walls: SlitWalls) -> np.ndarray:
@@ -447,7 +451,7 @@ def patch_forces(positions, radii, dofs: DofMap, walls: SlitWalls, P_spheres: np
     force-like vector ``P_spheres`` (layout ``dofs``, F, L and S on the fluid): the patch rows of
     the eliminated system. Their sum over a wall is the *direct* excess wall force, the
     momentum-balance diagnostic of the reciprocal value (full patch set, no mirror pairing)."""
-    _, Msp = sphere_patch_coupling(positions, radii, dofs, walls)
+    Msp = sphere_patch_block(positions, radii, dofs, walls)
     Bs = _translation_rows(dofs, (0, 1, 2))
     return walls.patch_system.solve(-(Msp.T @ P_spheres), -(Bs.T @ P_spheres))
 

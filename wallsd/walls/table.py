@@ -43,7 +43,7 @@ from .._kernels.slit import assemble_sphere_sphere
 from . import cache
 from .circulant import CirculantPatchSystem, even_system
 from .images import ImageRules
-from .slit import SlitWalls, _translation_rows, checked_mobility, sphere_patch_coupling
+from .slit import SlitWalls, _translation_rows, checked_mobility, sphere_patch_block
 
 #: Largest dx spacing of the table [a]: p = ceil(h / PHASE_SPACING) phase samples per patch
 #: column of width h (8 at the default run's edge 0.98, 4 at 0.5); Chebyshev-Lobatto nodes in y.
@@ -134,7 +134,7 @@ def build_table(walls: SlitWalls, a_t: float, a_s: float, level: str = "FTS", *,
     def probes(radius):
         pos = np.array([[x, y, 0.0] for x in phi for y in ys])  # phase-major, then y
         d = DofMap(len(pos), level, "monolayer")
-        _, Msp = sphere_patch_coupling(pos, np.full(len(pos), radius), d, walls, patches=reps)
+        Msp = sphere_patch_block(pos, np.full(len(pos), radius), d, walls, patches=reps)
         return Msp[:, cols] * scale, d
 
     Gt, dofs = probes(a_t)
@@ -161,19 +161,17 @@ def build_table(walls: SlitWalls, a_t: float, a_s: float, level: str = "FTS", *,
         Yt[k] = sla.solve_triangular(f[0], Ht[k], trans=tr, lower=f[1], check_finite=False)
         if Ys is not Yt:
             Ys[k] = sla.solve_triangular(f[0], Hs[k], trans=tr, lower=f[1], check_finite=False)
-    # C(phi_s + c h, phi_t) = (1/n) sum_k mult_k Re(exp(2 pi i k c / n) Q_k[s, t]), one product per (s, t)
-    k = np.arange(nk)
-    mult = np.where((k == 0) | ((n % 2 == 0) & (k == n // 2)), 1.0, 2.0)
+    # C(phi_s + c h, phi_t) = (1/n) sum_k exp(2 pi i k c / n) Q_k[s, t] over all n modes (Hermitian
+    # in k): an inverse real FFT over the modes per (s, t); the phase average adds 1/p
     c = np.arange(n)
-    ph = np.exp(2j * np.pi * np.outer(c, k) / n) * (mult / (n * p))  # (n, nk), the phase average's 1/p too
     T = np.zeros((p * n, M, M))
     cons = cons.reshape(p, M, p, M)
+    YtH = Yt.conj().transpose(0, 2, 1)
     for s in range(p):
-        ys_ = Yt[:, :, s * M:(s + 1) * M].conj()
         for t in range(p):
-            Q = np.einsum("kbi,kbj->kij", ys_, Ys[:, :, t * M:(t + 1) * M], optimize=True)  # (nk, M, M)
-            blk = (ph @ Q.reshape(nk, M * M)).real.reshape(n, M, M)
-            T[(s - t + p * c) % (p * n)] += blk - cons[s, :, t, :][None] / p
+            Q = YtH[:, s * M:(s + 1) * M, :] @ Ys[:, :, t * M:(t + 1) * M]  # (nk, M, M)
+            blk = np.fft.irfft(Q, n=n, axis=0)
+            T[(s - t + p * c) % (p * n)] += (blk - cons[s, :, t, :][None]) / p
     values = np.ascontiguousarray(T.reshape(p * n, ny, m, ny, m).transpose(0, 1, 3, 2, 4))
     return WallTable(float(walls.cell.period), h / p, ys, values, dofs.local)
 
