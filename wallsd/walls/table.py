@@ -172,7 +172,8 @@ def build_table(walls: SlitWalls, a_t: float, a_s: float, level: str = "FTS", *,
             Q = YtH[:, s * M:(s + 1) * M, :] @ Ys[:, :, t * M:(t + 1) * M]  # (nk, M, M)
             blk = np.fft.irfft(Q, n=n, axis=0)
             T[(s - t + p * c) % (p * n)] += (blk - cons[s, :, t, :][None]) / p
-    values = np.ascontiguousarray(T.reshape(p * n, ny, m, ny, m).transpose(0, 1, 3, 2, 4))
+    # float32: the interpolation error (2e-5) is far above its rounding (6e-8), and it halves memory and traffic
+    values = np.ascontiguousarray(T.reshape(p * n, ny, m, ny, m).transpose(0, 1, 3, 2, 4), dtype=np.float32)
     return WallTable(float(walls.cell.period), h / p, ys, values, dofs.local)
 
 
