@@ -277,3 +277,18 @@ def test_a_system_too_large_for_memory_is_refused_before_work(monkeypatch):
         wallsd.Model(sc)
     monkeypatch.setattr(linalg, "available_memory", lambda: None)  # unknown: no refusal
     wallsd.Model(sc)
+
+
+def test_spd_inverse_is_symmetric_and_right_across_mirror_blocks():
+    """The LAPACK route (potrf + potri) returns the upper triangle; `mirror_upper` fills the lower
+    one by blocks: exactly symmetric and the inverse, for sizes around the block size."""
+    from wallsd.hydro.linalg import mirror_upper, spd_inverse
+
+    rng = np.random.default_rng(9)
+    for n in (1, 5, 255, 256, 257, 600):
+        A = rng.normal(size=(n, n))
+        A = A @ A.T + n * np.eye(n)
+        X = spd_inverse(A, "A")
+        assert np.array_equal(X, X.T) and np.abs(X @ A - np.eye(n)).max() < 1e-12
+    B = rng.normal(size=(7, 7))
+    assert np.array_equal(mirror_upper(B.copy(), block=3), np.triu(B) + np.triu(B, 1).T)
