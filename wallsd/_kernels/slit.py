@@ -23,8 +23,23 @@ from .patches import galerkin_stokeslet
 
 PI = np.pi
 NEAR_SIZES = 4.0
-#: `wallsd.walls.images.Q_MAX` (the explicit window widens beyond it)
+#: Largest q = reach / ((M + 1) L) before the explicit window widens, and the most Gauss nodes of
+#: the image tail per pair (`wallsd.walls.images`).
 QMAX = 4.0
+KMAX = 11
+
+
+@njit(cache=True)
+def window_size(reach, L, images):
+    """Explicit images per side for a pair whose separation plus source extent is ``reach``."""
+    return max(images, int(np.ceil(reach / (L * QMAX))) - 1)
+
+
+@njit(cache=True)
+def node_count(reach, L, M, kmax):
+    """Gauss nodes of the image tail after M explicit images per side: K = ceil(4 + 1.75 q),
+    q = reach / ((M + 1) L), at most kmax (measured: relative error < 1e-11 per entry)."""
+    return min(kmax, int(np.ceil(4.0 + 1.75 * reach / ((M + 1) * L))))
 
 
 @njit(cache=True)
@@ -46,10 +61,8 @@ def image_terms(dx, rho2, ext, L, images, nodes, weights, ts, ws):
     n0 = np.floor(dx / L + 0.5)
     x0 = dx - n0 * L
     reach = np.sqrt(x0 * x0 + rho2) + ext
-    M = max(images, int(np.ceil(reach / (L * QMAX))) - 1)
-    if M > nodes.shape[0] - 1:
-        M = nodes.shape[0] - 1
-    K = min(nodes.shape[1] - 1, int(np.ceil(4.0 + 1.75 * reach / ((M + 1) * L))))
+    M = min(window_size(reach, L, images), nodes.shape[0] - 1)
+    K = node_count(reach, L, M, nodes.shape[1] - 1)
     ts[0] = n0
     ws[0] = 1.0
     c = 1

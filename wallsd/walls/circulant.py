@@ -18,6 +18,7 @@ handled as in `wallsd.walls.slit.PatchSystem`, with W^-1 applied to them.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 import scipy.linalg as sla
@@ -34,14 +35,14 @@ class Columns:
     m: int
     order: np.ndarray
 
-    @property
+    @cached_property
     def slot(self) -> np.ndarray:
         """(P,) position of each patch within its column."""
         out = np.empty(len(self.order), dtype=np.int64)
         out[self.order] = np.tile(np.arange(self.m), self.n)
         return out
 
-    @property
+    @cached_property
     def column(self) -> np.ndarray:
         """(P,) column of each patch."""
         out = np.empty(len(self.order), dtype=np.int64)
@@ -107,10 +108,6 @@ class CirculantPatchSystem:
                     "wall meshes (degenerate or overlapping patches)") from None
         self.WB = self.winv(B)
         self.S = sla.cho_factor(B.T @ self.WB)
-
-    @property
-    def nbytes(self) -> int:
-        return sum(f[0].nbytes for f in self.factors)
 
     def winv(self, X: np.ndarray) -> np.ndarray:
         """W^-1 X for X (n b, k) or (n b,) in dense order."""

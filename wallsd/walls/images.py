@@ -39,10 +39,12 @@ from functools import lru_cache
 
 import numpy as np
 
-#: Gauss nodes used at most per pair (the rule of `plan_terms`: K = ceil(4 + 1.75 q) for q <= 4).
-K_MAX = 11
-#: Largest q = |r0| / ((M + 1) L) before the explicit window is widened.
-Q_MAX = 4.0
+from .._kernels.slit import KMAX, QMAX, node_count, window_size
+
+#: Gauss nodes used at most per pair and the largest q before the window widens (the rules
+#: themselves are the kernels', `wallsd._kernels.slit.node_count` and `window_size`).
+K_MAX = KMAX
+Q_MAX = QMAX
 #: Points of the discrete measure summed exactly when building a rule; the rest (weight
 #: sum n^-3 ~ 1/(2 N^2)) is lumped into one point at v = 1/(N + 1/2)^2.
 _MEASURE_POINTS = 100_000
@@ -80,12 +82,12 @@ def tail_rule(M: int, K: int) -> tuple[np.ndarray, np.ndarray]:
 
 def k_for(q: float) -> int:
     """Gauss nodes needed for relative error < 1e-11 at q = |r0| / ((M + 1) L) (measured)."""
-    return min(K_MAX, int(math.ceil(4.0 + 1.75 * q)))
+    return int(node_count(float(q), 1.0, 0, K_MAX))
 
 
 def window_for(reach: float, period: float, images: int) -> int:
     """Explicit images per side for a pair whose separation (plus source extent) is ``reach``."""
-    return max(int(images), int(math.ceil(reach / (period * Q_MAX))) - 1)
+    return int(window_size(float(reach), float(period), int(images)))
 
 
 @dataclass(frozen=True)

@@ -350,18 +350,29 @@ class SlitWalls:
         return reps.astype(np.int64), cols.astype(np.int64), scale
 
     @cached_property
-    def patch_system_mirror(self):
-        """`patch_system` restricted to the even (monolayer) patch modes, with x, y neutrality
-        (factors cached on disk like `patch_system`)."""
-        npch = 3 * self.n_patches
-        Bp = np.zeros((npch, 2))
+    def mirror_constraints(self) -> np.ndarray:
+        """(Pe, 2) the x, y neutrality rows in the even (monolayer) patch modes (z forces of even
+        modes sum to 0)."""
+        Bp = np.zeros((3 * self.n_patches, 2))
         Bp[0::3, 0] = 1.0
         Bp[1::3, 1] = 1.0
         i1, i2, w1, w2 = self.mirror_pairs
-        Be = w1[:, None] * Bp[i1] + w2[:, None] * Bp[i2]
-        if self.circulant_for(len(i1)):
-            return even_system(self.columns, self.column_block, self.mirror_pairs, Be)
-        return self._factored("mirror", lambda: self._mirror_project(self.patch_matrix), Be)
+        return w1[:, None] * Bp[i1] + w2[:, None] * Bp[i2]
+
+    @cached_property
+    def circulant_system_mirror(self):
+        """The even-mode patch system factored per Fourier mode (meshes of uniform columns only),
+        whatever its size (the wall tables need its per-mode factors)."""
+        return even_system(self.columns, self.column_block, self.mirror_pairs, self.mirror_constraints)
+
+    @cached_property
+    def patch_system_mirror(self):
+        """`patch_system` restricted to the even (monolayer) patch modes, with x, y neutrality:
+        per Fourier mode (`circulant_for`), else dense with its factors cached on disk like
+        `patch_system`."""
+        if self.circulant_for(len(self.mirror_pairs[0])):
+            return self.circulant_system_mirror
+        return self._factored("mirror", lambda: self._mirror_project(self.patch_matrix), self.mirror_constraints)
 
     def patch_arrays(self):
         """(rects (P, 4), ys (P,)): bottom patches first, then top."""

@@ -41,7 +41,6 @@ from ..dofs import DofMap
 from ..errors import MeshError
 from .._kernels.slit import assemble_sphere_sphere
 from . import cache
-from .circulant import CirculantPatchSystem, even_system
 from .images import ImageRules
 from .slit import SlitWalls, _translation_rows, checked_mobility, sphere_patch_block
 
@@ -104,24 +103,12 @@ def _cached_table(walls: SlitWalls, a_t: float, a_s: float, level: str, phases, 
     return t
 
 
-def _system(walls: SlitWalls) -> CirculantPatchSystem:
-    system = walls.patch_system_mirror
-    if isinstance(system, CirculantPatchSystem):
-        return system
-    i1, i2, w1, w2 = walls.mirror_pairs
-    Bp = np.zeros((3 * walls.n_patches, 2))
-    Bp[0::3, 0] = 1.0
-    Bp[1::3, 1] = 1.0
-    Be = w1[:, None] * Bp[i1] + w2[:, None] * Bp[i2]
-    return even_system(walls.columns, walls.column_block, walls.mirror_pairs, Be)
-
-
 def build_table(walls: SlitWalls, a_t: float, a_s: float, level: str = "FTS", *, phases: int | None = None,
                 y_nodes: int = Y_NODES) -> WallTable:
     """The phase-averaged wall correction of (target radius a_t, source radius a_s) pairs."""
     if walls.columns is None or walls.mirror_map is None:
         raise MeshError("a wall table needs meshes of uniform, mirror-symmetric columns (the generated ones)")
-    system = _system(walls)
+    system = walls.circulant_system_mirror
     n = walls.columns.n
     p = phases_for(walls) if phases is None else int(phases)
     h = walls.cell.period / n
