@@ -3,7 +3,7 @@
 The classic cell's 49-sphere start (H = L = 19.6 a, growth 1.4, |z| <= 2H) at patch edge 1 (the
 default run's mesh) and 0.5. For each table setting (phase samples p per patch column, Chebyshev
 nodes n_y in y): the table's build time and size, the far-field build per configuration (best of
-5) as a ratio to one Cholesky of the 6N particle block measured in this run, and the largest
+5; as the resistance route builds it, without a Cholesky of its own) as a ratio to one Cholesky of the 6N particle block measured in this run, and the largest
 entry error relative to the largest entry against
 
 * the dense route averaged over 16 common shifts within a column (what the table represents:
@@ -74,8 +74,9 @@ def main(quick=False):
             t0 = time.perf_counter()
             tab = tw.table(0, 0)
             t_table = time.perf_counter() - t0
-            tabulated_mobility(pos, rad, d, tw)  # compile
-            t_fast, fast = best(lambda: tabulated_mobility(pos, rad, d, tw))
+            tabulated_mobility(pos, rad, d, tw)  # compile, tables
+            # as the resistance route builds it (the inverse that follows proves it positive definite)
+            t_fast, fast = best(lambda: tabulated_mobility(pos, rad, d, tw, check=False))
             label = f"p = {p}" if p is not None else f"default (p = {phases_for(walls)})"
             print(f"| {edge:g} | tabulated {label}, n_y = {ny} | {t_table:.1f} | {tab.values.nbytes / 2**20:.0f} | "
                   f"{t_fast * 1e3:.1f} | {t_fast / cho:.0f} | {np.abs(fast - avg).max() / scale:.1e} | "

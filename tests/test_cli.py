@@ -222,7 +222,11 @@ def test_killed_run_leaves_a_readable_file_and_resumes(tmp_path):
     import subprocess
     import sys
 
-    p, cmd, h5 = start_run_past_frames(tmp_path, 400)
+    import os
+
+    # a flush after every step (the default, every FLUSH_SECONDS, would let this short run end
+    # before a second flush; the batched writer's consistency is tested in tests/unit/test_hdf5_flush.py)
+    p, cmd, h5 = start_run_past_frames(tmp_path, 400, env={**os.environ, "WALLSD_FLUSH_SECONDS": "0"})
     assert p.poll() is None, "the run ended before it could be killed (no frames seen in time)"
     p.send_signal(signal.SIGKILL)
     p.wait()

@@ -2,6 +2,7 @@
 command, and `wallsd check` running every check a run makes before its first step."""
 
 import io
+import os
 import signal
 import subprocess
 import sys
@@ -55,7 +56,8 @@ def test_overlap_during_a_run_exits_3_and_keeps_the_frames(tmp_path, monkeypatch
 def test_ctrl_c_prints_one_line_and_resume_completes(tmp_path):
     """SIGINT (Ctrl-C) during a run: exit 130, one line saying what was kept and how to resume,
     no traceback; --resume then ends where an uninterrupted run ends."""
-    p, cmd, h5 = start_run_past_frames(tmp_path, 600, stderr=subprocess.PIPE, text=True)
+    env = {**os.environ, "WALLSD_FLUSH_SECONDS": "0"}  # frames visible at once (test_cli: why)
+    p, cmd, h5 = start_run_past_frames(tmp_path, 600, stderr=subprocess.PIPE, text=True, env=env)
     assert p.poll() is None, "the run ended before it could be interrupted"
     p.send_signal(signal.SIGINT)
     _, err = p.communicate(timeout=120)

@@ -269,3 +269,23 @@ def test_correction_decays_faster_than_the_pair_resistance():
         if prev is not None:
             assert rel < prev / 3
         prev = rel
+
+
+@pytest.mark.parametrize("level", ["FTS", "FT"])
+def test_coplanar_pairs_invert_only_the_kept_parity_block(level):
+    """Pairs in one z-plane: the two-sphere mobility is block diagonal in the z-parity, so the
+    reduced inversion (`coplanar=True`) equals the kept block of the full inversion (to
+    round-off), for unequal radii and close and wide gaps."""
+    rng = np.random.default_rng(3)
+    P = 12
+    x1 = np.column_stack([rng.uniform(-5, 5, P), rng.uniform(-5, 5, P), np.full(P, 0.7)])
+    a1, a2 = rng.uniform(0.6, 1.4, P), rng.uniform(0.6, 1.4, P)
+    ang = rng.uniform(0, 2 * np.pi, P)
+    r = (a1 + a2) * (1 + np.geomspace(1e-4, 1.5, P))
+    x2 = x1 + np.column_stack([r * np.cos(ang), r * np.sin(ang), np.zeros(P)])
+    local = DofMap(2, level, "monolayer").local
+    full = pair_corrections(x1, a1, x2, a2, local, level)
+    red = pair_corrections(x1, a1, x2, a2, local, level, coplanar=True)
+    scale = np.abs(full).max(axis=(1, 2))[:, None, None]
+    assert np.abs(red - full).max(axis=(1, 2)).max() < 1e-9 * scale.max()
+    assert (np.abs(red - full) <= 1e-10 * scale).all()

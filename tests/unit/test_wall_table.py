@@ -51,7 +51,7 @@ def test_two_radii_use_one_table_per_pair_of_radii(walls):
     d = DofMap(len(POS), "FTS", "monolayer")
     tw = TabulatedWalls(walls, rad)
     tab = tabulated_mobility(POS, rad, d, tw)
-    assert len(tw._tables) == 4
+    assert len(tw._combined) == 4
     ref = _phase_average(POS, rad, d, walls)
     assert np.abs(tab - ref).max() < 1e-4 * np.abs(ref).max()
 

@@ -26,6 +26,7 @@ import os
 
 import numpy as np
 import scipy.linalg as sla
+from numba import njit
 
 from ..errors import SceneError, SolverError
 
@@ -128,16 +129,17 @@ def _factor_spd(A: np.ndarray, what: str):
         ) from None
 
 
-def spd_inverse(A: np.ndarray, what: str) -> np.ndarray:
+def spd_inverse(A: np.ndarray, what: str, advice: str | None = None) -> np.ndarray:
     """Inverse of a symmetric positive definite matrix by LAPACK potrf + potri (n^3 flops),
-    returned symmetric. Raises SolverError if A is not positive definite."""
+    returned symmetric. Raises SolverError if A is not positive definite (with ``advice``, or the
+    guess that the configuration is unphysical)."""
     n = A.shape[0]
+    advice = advice or "the configuration is probably unphysical (overlapping or touching spheres)"
     if tiled_for(n):  # large: the tiled factor, then A^-1 by column tiles (no large potrf, potri, gemm)
         try:
             U = cholesky_upper(A)
         except np.linalg.LinAlgError:
-            raise SolverError(f"{what} is not positive definite (Cholesky failed, size {n}); the "
-                              "configuration is probably unphysical (overlapping or touching spheres)") from None
+            raise SolverError(f"{what} is not positive definite (Cholesky failed, size {n}); {advice}") from None
         inv = np.empty((n, n))
         for j0 in range(0, n, TILE):
             E = np.zeros((n, min(TILE, n - j0)))
@@ -146,28 +148,31 @@ def spd_inverse(A: np.ndarray, what: str) -> np.ndarray:
         return 0.5 * (inv + inv.T)
     c, info = sla.lapack.dpotrf(A, lower=False, clean=False)
     if info != 0:
-        raise SolverError(
-            f"{what} is not positive definite (Cholesky failed at row {info}, size {A.shape[0]}); the "
-            "configuration is probably unphysical (overlapping or touching spheres)"
-        )
+        raise SolverError(f"{what} is not positive definite (Cholesky failed at row {info}, size {A.shape[0]}); "
+                          f"{advice}")
     inv, info = sla.lapack.dpotri(c, lower=False)
     if info != 0:
         raise SolverError(f"{what}: inversion failed (LAPACK dpotri info {info})")
     return mirror_upper(inv)
 
 
-def mirror_upper(A: np.ndarray, block: int = 256) -> np.ndarray:
-    """A with its strict lower triangle replaced by the transpose of the upper one, in place, by
-    square blocks (np.triu(A) + np.triu(A, 1).T takes 8 s at n = 6000 here, this 0.1 s)."""
+@njit(cache=True)
+def _mirror_blocks(A, block):
     n = A.shape[0]
     for i0 in range(0, n, block):
         i1 = min(n, i0 + block)
-        d = A[i0:i1, i0:i1]
-        lo = np.tril_indices(i1 - i0, -1)
-        d[lo] = d.T[lo]
-        for j0 in range(i1, n, block):
+        for j0 in range(i0, n, block):
             j1 = min(n, j0 + block)
-            A[j0:j1, i0:i1] = A[i0:i1, j0:j1].T
+            for i in range(i0, i1):
+                for j in range(max(j0, i + 1), j1):
+                    A[j, i] = A[i, j]
+
+
+def mirror_upper(A: np.ndarray, block: int = 64) -> np.ndarray:
+    """A with its strict lower triangle replaced by the transpose of the upper one, in place, by
+    square blocks (cache-friendly; np.triu(A) + np.triu(A, 1).T took 8 s at n = 6000 here, a
+    Python loop over blocks 0.7 ms at n = 294, this 0.05 ms there)."""
+    _mirror_blocks(A, block)
     return A
 
 

@@ -22,9 +22,14 @@ from ..forces import near_pairs
 RATIO_RANGE = (0.1, 10.0)
 
 
-def pair_corrections(x1, a1, x2, a2, dofs_local: np.ndarray, level: str) -> np.ndarray:
+def pair_corrections(x1, a1, x2, a2, dofs_local: np.ndarray, level: str, *, coplanar: bool = False) -> np.ndarray:
     """``R2B - R2B_inf`` for P pairs, (P, 2m, 2m) in the local layout ``dofs_local`` (m entries
     per sphere, sphere 1 then sphere 2).
+
+    ``coplanar``: every pair has z2 = z1 and ``dofs_local`` holds the components even under
+    z -> -z (the monolayer layout): the two-sphere mobility is then block diagonal in the
+    z-parity, so the inverse of its kept block is the kept block of its inverse and only that
+    block (12 x 12 instead of 22 x 22 at FTS) is inverted.
 
     Parameters
     ----------
@@ -50,18 +55,20 @@ def pair_corrections(x1, a1, x2, a2, dofs_local: np.ndarray, level: str) -> np.n
         keep22 = np.r_[0:6, 11:17]
     else:
         keep22 = np.arange(22)
-    R2B = R2B[:, keep22][:, :, keep22]
-    M2 = M2[:, keep22][:, :, keep22]
-    Rinf = np.linalg.inv(M2)
-    Rinf = 0.5 * (Rinf + np.swapaxes(Rinf, 1, 2))
-    D = R2B - Rinf
-    # select the kept components (in the level's own layout)
+    # the kept components (in the level's own layout)
     full_local = np.asarray(dofs_local)
     base = np.arange(6) if level == "FT" else np.arange(11)
     pos = np.searchsorted(base, full_local)
     nb = len(base)
     sel = np.r_[pos, nb + pos]
-    return np.ascontiguousarray(D[:, sel][:, :, sel])
+    if coplanar:
+        keep22 = keep22[sel]
+    R2B = R2B[:, keep22][:, :, keep22]
+    M2 = M2[:, keep22][:, :, keep22]
+    Rinf = np.linalg.inv(M2)
+    Rinf = 0.5 * (Rinf + np.swapaxes(Rinf, 1, 2))
+    D = R2B - Rinf
+    return np.ascontiguousarray(D if coplanar else D[:, sel][:, :, sel])
 
 
 def lubrication_correction(positions: np.ndarray, radii: np.ndarray, dofs: DofMap, cutoff: float,
@@ -98,6 +105,7 @@ def lubrication_correction(positions: np.ndarray, radii: np.ndarray, dofs: DofMa
         )
     # ratios within round-off of the ends of the range are evaluated at the end (e.g. 0.3/3.0)
     ri, rj = radii[i], np.clip(radii[j], radii[i] * RATIO_RANGE[0], radii[i] * RATIO_RANGE[1])
-    D = pair_corrections(positions[i], ri, positions[i] + rvec, rj, dofs.local, dofs.level)
+    D = pair_corrections(positions[i], ri, positions[i] + rvec, rj, dofs.local, dofs.level,
+                         coplanar=dofs.symmetry == "monolayer")
     scatter_pairs(D, i.astype(np.int64), j.astype(np.int64), dofs.per_sphere, R)
     return R

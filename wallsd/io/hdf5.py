@@ -1,4 +1,5 @@
-"""HDF5 run files: provenance, frames appended and flushed as the run goes, a checkpoint.
+"""HDF5 run files: provenance, frames appended and flushed as the run goes (at most every
+`FLUSH_SECONDS`), a checkpoint.
 
 Layout::
 
@@ -20,8 +21,9 @@ Layout::
                           (walls only; `wallsd.rheology`; the last three at FTS level)
     /checkpoint           dataset state (3 + 6N,): time, step, dt (next adaptive step, NaN for
                           Euler), positions (N, 3), far_ref (N, 3; NaN without multiple time
-                          stepping), rewritten every step in one write -- what resume reads, so a
-                          run killed mid-checkpoint resumes from a consistent state; mirrored for
+                          stepping), rewritten with every flush in one write, after the frames --
+                          what resume reads, so a run killed at any point resumes from a consistent
+                          state no later than the frames on disk; mirrored for
                           readers as attrs time, step, dt and datasets positions, far_ref
 
 The checkpoint lets `wallsd run --resume` continue exactly where an interrupted run stopped.
@@ -31,7 +33,9 @@ from __future__ import annotations
 
 import datetime as _dt
 import json
+import os
 import subprocess
+import time as _time
 from pathlib import Path
 
 import h5py
@@ -95,6 +99,21 @@ def git_commit() -> str:
         return "unknown"
 
 
+#: Seconds between flushes of a run file (`H5Writer`): one flush per step cost 5 ms of the
+#: classic cell's 30 ms per step (19 small dataset writes and an HDF5 flush).
+FLUSH_SECONDS = 1.0
+
+
+def flush_interval() -> float:
+    """`FLUSH_SECONDS`, or ``$WALLSD_FLUSH_SECONDS`` when it is a number >= 0."""
+    env = os.environ.get("WALLSD_FLUSH_SECONDS", "").strip()
+    try:
+        v = float(env)
+    except ValueError:
+        return FLUSH_SECONDS
+    return v if v >= 0 and np.isfinite(v) else FLUSH_SECONDS
+
+
 class H5Writer:
     """Append frames to an HDF5 run file, flushing after each. It writes what it is handed (the
     `wallsd.dynamics.simulation.Frame`: state, solution, rheology) and computes nothing.
@@ -105,9 +124,13 @@ class H5Writer:
     model : `wallsd.model.Model` of the run (its scene, plan and walls describe the file)
     every : int, write a frame every this many steps (default: the scene's ``[run] output_every``)
     resume : bool, append to an existing file (written by the same scene) instead of creating
+    flush_seconds : float, write and flush the queued frames and the checkpoint at most this
+        often (default `FLUSH_SECONDS`, or ``$WALLSD_FLUSH_SECONDS``; 0: after every step). A kill
+        loses at most the frames of the last interval, and ``--resume`` recomputes them.
     """
 
-    def __init__(self, path, model, *, every: int | None = None, resume: bool = False):
+    def __init__(self, path, model, *, every: int | None = None, resume: bool = False,
+                 flush_seconds: float | None = None):
         scene, plan = model.scene, model.plan
         self.path = Path(path)
         self.every = scene.run.output_every if every is None else int(every)
@@ -118,6 +141,11 @@ class H5Writer:
         self.has_s = plan.dofs.has_stresslets
         self.f = None  # opened at the first frame, i.e. after the first successful solve
         self._frames = None  # the frame datasets by name, once the file is open
+        self._pending: list = []  # frames queued since the last flush
+        self._checkpoint = None  # the latest checkpoint, not yet written
+        self._last_step = -1
+        self._flushed = None  # monotonic time of the last flush of frames
+        self.flush_seconds = flush_interval() if flush_seconds is None else float(flush_seconds)
         if not self.path.parent.exists():
             raise SceneError(
                 f"[run] output: directory {str(self.path.parent)!r} does not exist; create it or "
@@ -165,7 +193,8 @@ class H5Writer:
         self.f.flush()
 
     def frame(self, frame) -> None:
-        """Write one frame (the state, the solution at that state and its rheology) if it is due."""
+        """Queue one frame (the state, the solution at that state and its rheology) if it is due;
+        written with the next checkpoint flush (`flush_seconds`)."""
         state, solution = frame.state, frame.solution
         if self.f is None:
             self._open()
@@ -173,57 +202,80 @@ class H5Writer:
             return
         if self._frames is None:  # dataset handles, looked up once
             self._frames = {name: self.f["frames"][name] for name in self.f["frames"]}
-        g = self._frames
-        t = g["time"].shape[0]
-        if t and g["step"][t - 1] >= state.step:  # already written (resumed run)
+            t = self._frames["time"].shape[0]
+            self._last_step = int(self._frames["step"][t - 1]) if t else -1
+        if state.step <= self._last_step:  # already written (resumed run)
             return
-        for d in g.values():
-            d.resize(t + 1, axis=0)
-        g["time"][t] = state.time
-        g["step"][t] = state.step
-        g["positions"][t] = state.positions
-        g["velocities"][t] = solution.velocities
-        g["angular_velocities"][t] = solution.angular_velocities
-        g["forces"][t] = solution.forces
-        g["torques"][t] = solution.torques
+        self._last_step = state.step
+        rec = {"time": state.time, "step": state.step, "positions": state.positions,
+               "velocities": solution.velocities, "angular_velocities": solution.angular_velocities,
+               "forces": solution.forces, "torques": solution.torques}
+        g = self._frames
         if "wall_patch_forces" in g:
-            g["wall_patch_forces"][t] = frame.wall_patch_forces
+            rec["wall_patch_forces"] = frame.wall_patch_forces
         if self.has_s:
-            g["stresslets"][t] = solution.stresslets
+            rec["stresslets"] = solution.stresslets
         if "wall_forces" in g:
-            g["wall_forces"][t] = solution.wall_forces
-            g["wall_velocities"][t] = solution.wall_velocities
+            rec["wall_forces"] = solution.wall_forces
+            rec["wall_velocities"] = solution.wall_velocities
             ob = frame.observables
             for name in OBSERVABLES:
                 if name in g:
-                    g[name][t] = ob[name]
-        self.f.flush()
+                    rec[name] = ob[name]
+        self._pending.append({k: np.array(v, copy=True) for k, v in rec.items()})
+        if self._flushed is None:  # the first frame at once: a run shows progress in its file
+            self._write()
 
     def checkpoint(self, state, model_state: dict | None = None) -> None:
         """Record the state reached (every step) and the model's checkpoint data
         (`wallsd.model.Model.state_dict`: the far-field reference configuration) so that the run
-        can be resumed exactly."""
+        can be resumed exactly; the queued frames and this checkpoint are written and flushed
+        together once `flush_seconds` have passed since the last flush (and on `close`)."""
         if self.f is None:
             self._open()
-        c = self.f["checkpoint"]
         far_ref = (model_state or {}).get("far_ref")
-        # the packed record first, in one write: a kill before the flush below leaves either the
-        # old or the new state there, never positions of one step with the step count of another
-        c["state"][...] = _pack_state(state.positions, state.time, state.step, state.dt, far_ref)
-        c["positions"][...] = state.positions
-        c.attrs["time"] = state.time
-        c.attrs["step"] = state.step
-        c.attrs["dt"] = np.nan if state.dt is None else state.dt
-        if far_ref is not None:
-            if "far_ref" not in c:
-                c.create_dataset("far_ref", data=far_ref)
-            else:
-                c["far_ref"][...] = far_ref
+        self._checkpoint = (np.array(state.positions, copy=True), float(state.time), int(state.step), state.dt,
+                            None if far_ref is None else np.array(far_ref, copy=True))
+        if _time.monotonic() - (self._flushed or 0.0) >= self.flush_seconds:
+            self._write()
+
+    def _write(self) -> None:
+        """Append the queued frames, then the latest checkpoint, then flush: a kill at any point
+        leaves a checkpoint no later than the frames on disk (resume recomputes the rest)."""
+        g = self._frames
+        if self._pending and g is not None:
+            t = g["time"].shape[0]
+            k = len(self._pending)
+            for name, d in g.items():
+                d.resize(t + k, axis=0)
+                d[t:t + k] = np.stack([r[name] for r in self._pending])
+            self._pending = []
+        if self._checkpoint is not None:
+            x, time, step, dt, far_ref = self._checkpoint
+            c = self.f["checkpoint"]
+            # the packed record first, in one write: a kill before the flush below leaves either
+            # the old or the new state there, never positions of one step with the step count of another
+            c["state"][...] = _pack_state(x, time, step, dt, far_ref)
+            c["positions"][...] = x
+            c.attrs["time"] = time
+            c.attrs["step"] = step
+            c.attrs["dt"] = np.nan if dt is None else dt
+            if far_ref is not None:
+                if "far_ref" not in c:
+                    c.create_dataset("far_ref", data=far_ref)
+                else:
+                    c["far_ref"][...] = far_ref
+            self._checkpoint = None
         self.f.flush()
+        self._flushed = _time.monotonic()
 
     def close(self) -> None:
-        if self.f is not None:
-            self.f.close()
+        """Write what is queued and close the file (once; later calls do nothing)."""
+        if self.f is not None and self.f.id.valid:
+            try:
+                self._write()
+            finally:
+                self.f.close()
 
 
 def _open_run_file(path):

@@ -48,7 +48,7 @@ from ..hydro.mobility import mobility_matrix
 from ..scene import Scene
 from ..walls.lubrication import wall_correction
 from ..walls.slit import SlitWalls, patch_forces, wall_corrected_mobility
-from ..walls.table import TabulatedWalls, tabulated_mobility
+from ..walls.table import TABLE_ADVICE, TabulatedWalls, tabulated_mobility
 from .build import MAX_PATCHES, build_walls
 from .plan import Plan, make_plan
 
@@ -300,19 +300,23 @@ class Model:
         return x
 
     # -- matrices ----------------------------------------------------------------------------
-    def far_field_matrix(self, positions) -> np.ndarray:
+    def far_field_matrix(self, positions, *, check: bool = True) -> np.ndarray:
         """The far-field grand mobility (never cached): M-infinity, or between walls the
-        wall-corrected mobility of `wallsd.walls.slit` (patches and neutrality eliminated)."""
+        wall-corrected mobility of `wallsd.walls.slit` (patches and neutrality eliminated).
+        ``check = False`` skips the tabulated route's own positive-definiteness proof (for a
+        caller that factors the matrix anyway)."""
         if self.walls is None:
             return mobility_matrix(positions, self.radii, self.dofs)
         if self.wall_table is not None:
-            return tabulated_mobility(positions, self.radii, self.dofs, self.wall_table)
+            return tabulated_mobility(positions, self.radii, self.dofs, self.wall_table, check=check)
         return wall_corrected_mobility(positions, self.radii, self.dofs, self.walls)
 
     def _far_matrix(self, positions):
+        factored = self.plan.route == "resistance"  # spd_inverse proves it positive definite
+
         def build(x):
             with self.timings("far_field"):
-                return self.far_field_matrix(x)
+                return self.far_field_matrix(x, check=not factored)
 
         return self.far.matrix(positions, build)
 
@@ -324,7 +328,8 @@ class Model:
 
         def invert(A):
             with self.timings("inverse"):
-                return spd_inverse(A, "the far-field grand mobility")
+                return spd_inverse(A, "the far-field grand mobility",
+                                   TABLE_ADVICE if self.wall_table is not None else None)
 
         R = self.far.inverse(invert).copy()
         lub = self.scene.lubrication

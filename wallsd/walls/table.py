@@ -53,7 +53,11 @@ Y_NODES = 64
 
 
 def phases_for(walls: SlitWalls) -> int:
-    return max(2, int(np.ceil(walls.cell.period / walls.columns.n / PHASE_SPACING - 1e-9)))
+    """Phase samples per column: spacing <= `PHASE_SPACING`, and an even count of dx nodes per
+    period (`pair_table` puts nodes at both x0 = -L/2 and +L/2)."""
+    n = walls.columns.n
+    p = max(2, int(np.ceil(walls.cell.period / n / PHASE_SPACING - 1e-9)))
+    return p + 1 if (p * n) % 2 else p
 
 
 def chebyshev_nodes(lo: float, hi: float, n: int) -> np.ndarray:
@@ -275,7 +279,7 @@ def build_remainder(walls: SlitWalls, a_t: float, a_s: float, level: str = "FTS"
     nx = REMAINDER_POINTS
     # the end nodes a hair inside: a probe at exactly +L/2 would take -L/2 as its minimum image
     xs = np.linspace(-0.5 * L, 0.5 * L, nx) * (1.0 - 1e-12)
-    dmax = max(H - a_t - a_s, 1e-3)
+    dmax = max(H - 2.0 * min(a_t, a_s), 1e-3)  # the y_i - y_j of the tables' nodes (`build_table`)
     nd = max(4, int(np.ceil(2 * dmax / (L / REMAINDER_POINTS))) + 1)
     ds = np.linspace(-dmax, dmax, nd)
     pos = np.zeros((2 * nx * nd, 3))
@@ -321,18 +325,122 @@ def interpolate_remainder(pos_t, pos_s, L, xs, ds, values, out):
                             out[i * m + p, j * m + q] += w * values[jx + a, jd + b, p, q]
 
 
+@dataclass(frozen=True, eq=False)
+class PairTable:
+    """V (K + 1, n_y, n_y, m, m) = R - T for one ordered pair of radius classes on the
+    minimum-image separation x0 = -L/2 + k L/K (k = 0..K, both ends included), y_i = ys, y_j = ys:
+    the spheres' periodic remainder (`build_remainder`) less the wall correction (`build_table`),
+    so that a pair's far-field block is its minimum-image DBB87 block plus one interpolation."""
+
+    period: float
+    spacing: float
+    ys: np.ndarray
+    values: np.ndarray
+
+
+@njit(cache=True, parallel=True)
+def _combine(T, ys, L, xs, ds, R, out):
+    """out[k] = R(x0_k, y_a - y_b) - T(x0_k mod L, y_a, y_b), x0_k = -L/2 + k L/K (R cubic in its grid)."""
+    K = T.shape[0]
+    ny = T.shape[1]
+    m = T.shape[3]
+    spacing = L / K
+    for k in prange(K + 1):
+        wx = np.empty(4)
+        wd = np.empty(4)
+        x0 = min(max(-0.5 * L + k * spacing, xs[0]), xs[-1])
+        jx = _y_stencil(x0, xs, wx)
+        src = (k - K // 2) % K
+        for a in range(ny):
+            for b in range(ny):
+                jd = _y_stencil(ys[a] - ys[b], ds, wd)
+                for p in range(m):
+                    for q in range(m):
+                        r = 0.0
+                        for u in range(4):
+                            for v in range(4):
+                                r += wx[u] * wd[v] * R[jx + u, jd + v, p, q]
+                        out[k, a, b, p, q] = r - T[src, a, b, p, q]
+
+
+def pair_table(table: WallTable, remainder: RemainderTable) -> PairTable:
+    """The combined table of one ordered pair of radius classes (`PairTable`)."""
+    K = table.values.shape[0]
+    if K % 2:
+        raise ValueError(f"a wall table needs an even number of dx nodes per period (phases x columns), got {K}")
+    v = np.empty((K + 1,) + table.values.shape[1:], dtype=np.float32)
+    _combine(table.values, table.ys, table.period, remainder.xs, remainder.ds, remainder.values, v)
+    return PairTable(table.period, table.period / K, table.ys, v)
+
+
+@njit(cache=True, parallel=True, fastmath=True)
+def add_pairs(pos_t, pos_s, L, ys, values, symmetric, out):
+    """out (Nt m, Ns m) += V interpolated at every pair (target i, source j) at its minimum-image
+    separation x0 = x_i - x_j (cubic Lagrange in x0, one-sided at +-L/2, and in y_i, y_j).
+    ``symmetric`` (pos_t is pos_s, one radius class): pairs j >= i only, the block (j, i) += the
+    transpose (V(-x0, y_j, y_i) = V(x0, y_i, y_j)^T), the diagonal blocks symmetrised."""
+    Nt = pos_t.shape[0]
+    Ns = pos_s.shape[0]
+    nu = values.shape[0]
+    K = nu - 1
+    spacing = L / K
+    m = values.shape[3]
+    mm = m * m
+    flat = values.reshape(nu, values.shape[1], values.shape[2], mm)
+    jt, wt = _stencils(pos_t, ys)
+    js, ws = _stencils(pos_s, ys)
+    nodes_u = np.arange(4) * 1.0
+    for k in prange(Nt):
+        i = _balanced(k, Nt)
+        wu = np.empty(4)
+        acc = np.empty(mm, dtype=np.float32)
+        ji = jt[i]
+        j0 = i if symmetric else 0
+        for j in range(j0, Ns):
+            jj = js[j]
+            dx = pos_t[i, 0] - pos_s[j, 0]
+            u = (dx - np.floor(dx / L + 0.5) * L + 0.5 * L) / spacing
+            u0 = min(max(int(np.floor(u)) - 1, 0), K - 3)
+            _lagrange4(u - u0, nodes_u, 0, wu)
+            acc[:] = 0.0
+            for a in range(4):
+                ua = u0 + a
+                for b in range(4):
+                    wab = wu[a] * wt[i, b]
+                    for c in range(4):
+                        w = np.float32(wab * ws[j, c])
+                        row = flat[ua, ji + b, jj + c]
+                        for e in range(mm):
+                            acc[e] += w * row[e]
+            if symmetric and j == i:
+                for p in range(m):
+                    for q in range(m):
+                        out[i * m + p, i * m + q] += 0.5 * (acc[p * m + q] + acc[q * m + p])
+            else:
+                for p in range(m):
+                    for q in range(m):
+                        out[i * m + p, j * m + q] += acc[p * m + q]
+                        if symmetric:
+                            out[j * m + q, i * m + p] += acc[p * m + q]
+
+
 class TabulatedWalls:
     """The monolayer wall correction of one set of walls for the radii of a scene, tabulated
-    (`build_table`) per ordered pair of distinct radii, built on first use."""
+    (`build_table`) per ordered pair of distinct radii, built on first use and combined with the
+    spheres' periodic remainder (`pair_table`)."""
 
     def __init__(self, walls: SlitWalls, radii, level: str = "FTS", *, phases: int | None = None,
                  y_nodes: int = Y_NODES):
         self.walls = walls
         self.level = level
         self.radius_values, self.classes = np.unique(np.asarray(radii, float), return_inverse=True)
+        if phases is not None and (int(phases) * walls.columns.n) % 2:
+            raise ValueError(f"TabulatedWalls: phases x columns must be even (got phases = {phases}, "
+                             f"{walls.columns.n} columns)")
         self.phases, self.y_nodes = phases, y_nodes
         self._tables: dict = {}
         self._remainders: dict = {}
+        self._combined: dict = {}
         self._window = window_rules(walls)
 
     def table(self, a: int, b: int) -> WallTable:
@@ -350,6 +458,13 @@ class TabulatedWalls:
                                                        float(self.radius_values[b]), self.level)
         return self._remainders[(a, b)]
 
+    def combined(self, a: int, b: int) -> PairTable:
+        """R - T of (a, b) (`pair_table`); the wall table itself is not kept in memory after."""
+        if (a, b) not in self._combined:
+            self._combined[(a, b)] = pair_table(self.table(a, b), self.remainder(a, b))
+            del self._tables[(a, b)]
+        return self._combined[(a, b)]
+
     def _pairs(self):
         idx = [np.nonzero(self.classes == c)[0] for c in range(len(self.radius_values))]
         for a, ia in enumerate(idx):
@@ -357,14 +472,18 @@ class TabulatedWalls:
                 if len(ia) and len(ib):
                     yield a, ia, b, ib
 
-    def sphere_blocks(self, positions: np.ndarray, radii: np.ndarray, dofs: DofMap) -> np.ndarray:
-        """The spheres' exact periodic free-space blocks (ns, ns): the minimum image of each pair
-        explicitly, the rest interpolated (`build_remainder`)."""
-        pos = np.ascontiguousarray(positions, float)
+    def _minimum_images(self, pos: np.ndarray, radii: np.ndarray, dofs: DofMap) -> np.ndarray:
         ir = self._window
         out = np.zeros((dofs.size, dofs.size))
         assemble_sphere_sphere(pos, np.ascontiguousarray(radii, float), dofs.local, ir.period, ir.images, ir.nodes,
                                ir.weights, ir.gauge, out)
+        return out
+
+    def sphere_blocks(self, positions: np.ndarray, radii: np.ndarray, dofs: DofMap) -> np.ndarray:
+        """The spheres' exact periodic free-space blocks (ns, ns): the minimum image of each pair
+        explicitly, the rest interpolated (`build_remainder`)."""
+        pos = np.ascontiguousarray(positions, float)
+        out = self._minimum_images(pos, radii, dofs)
         m = dofs.per_sphere
         for a, ia, b, ib in self._pairs():
             t = self.remainder(a, b)
@@ -372,6 +491,26 @@ class TabulatedWalls:
             interpolate_remainder(np.ascontiguousarray(pos[ia]), np.ascontiguousarray(pos[ib]), self.walls.cell.period,
                                   t.xs, t.ds, t.values, blk)
             _scatter(out, ia, ib, m, blk)
+        return out
+
+    def mobility(self, positions: np.ndarray, radii: np.ndarray, dofs: DofMap) -> np.ndarray:
+        """The wall-corrected far-field mobility (ns, ns), symmetric: the minimum-image blocks plus
+        the combined tables interpolated at every pair (one pass, `add_pairs`)."""
+        pos = np.ascontiguousarray(positions, float)
+        out = self._minimum_images(pos, radii, dofs)
+        m = dofs.per_sphere
+        single = len(self.radius_values) == 1
+        for a, ia, b, ib in self._pairs():
+            t = self.combined(a, b)
+            pa, pb = np.ascontiguousarray(pos[ia]), np.ascontiguousarray(pos[ib])
+            if single:
+                add_pairs(pa, pb, t.period, t.ys, t.values, True, out)
+                continue
+            blk = np.zeros((len(ia) * m, len(ib) * m))
+            add_pairs(pa, pb, t.period, t.ys, t.values, a == b, blk)
+            _scatter(out, ia, ib, m, blk)
+        if not single:  # the (a, b) and (b, a) tables agree to their interpolation error only
+            out = 0.5 * (out + out.T)
         return out
 
     def correction(self, positions: np.ndarray, dofs: DofMap) -> np.ndarray:
@@ -397,9 +536,15 @@ def _scatter(out, ia, ib, m, blk):
     out[np.ix_(ra, rb)] += blk
 
 
-def tabulated_mobility(positions: np.ndarray, radii: np.ndarray, dofs: DofMap, tables: TabulatedWalls) -> np.ndarray:
-    """The spheres' wall-corrected mobility with the tabulated wall correction: the exact periodic
-    free-space blocks minus the interpolated correction; symmetric, checked positive definite."""
-    return checked_mobility(tables.sphere_blocks(positions, radii, dofs) - tables.correction(positions, dofs),
-                            "the tabulated wall correction does not fit this configuration; use [walls] far_field = "
-                            "\"dense\", or refine the patches")
+def tabulated_mobility(positions: np.ndarray, radii: np.ndarray, dofs: DofMap, tables: TabulatedWalls, *,
+                       check: bool = True) -> np.ndarray:
+    """The spheres' wall-corrected mobility with the tabulated wall correction
+    (`TabulatedWalls.mobility`), symmetric; ``check``: a Cholesky factorisation proves it positive
+    definite (a caller that factors it anyway, the resistance route, passes False)."""
+    M = tables.mobility(positions, radii, dofs)
+    return checked_mobility(M, TABLE_ADVICE) if check else M
+
+
+#: What to do when the tabulated mobility of a configuration is not positive definite.
+TABLE_ADVICE = "the tabulated wall correction does not fit this configuration; use [walls] far_field = \"dense\", " \
+               "or refine the patches"

@@ -1,0 +1,100 @@
+"""Cost of the tabulated wall route against N, as ratios to one Cholesky of the 6N particle block
+measured in the same run (issue 16's must-shows), one table.
+
+Cells: phi_A = 0.4 monolayers, H = 19.6 a with the period growing with N (L = N pi / (phi_A H)),
+or (``N:square``) L = H; patch edge 1 a, growth 1.4, exact image sums, the wall correction
+tabulated (`[walls] far_field = "tabulated"`); lubrication with spheres and walls, the weak
+repulsion of the default run. Columns:
+
+* table s: the wall table and the spheres' remainder, once per cell (no disk cache);
+* build: the far-field mobility of one configuration as the resistance route builds it (its
+  positive definiteness is proven by the inverse that follows, not by a second Cholesky);
+* inverse: the explicit M^-1 of the resistance route;
+* solve, cached far field: lubrication, particle-wall lubrication and the partitioned solve;
+* Heun step: two solves, with the far field rebuilt at both stages (refresh 0: every solve
+  builds and inverts) and with refresh 0.1 a (the default run: one build per step or fewer);
+  measured over whole steps of a run (`Simulation.run`, no writers), after one warm-up step;
+* peak GiB: the process's maximum resident set after the row (includes the tables).
+
+Usage: python benchmarks/walls_scaling.py [N | N:square ...]   (default 49 200 400)
+"""
+
+import os
+
+os.environ.setdefault("WALLSD_CACHE_DIR", "off")
+
+import resource
+import sys
+import time
+from dataclasses import replace
+
+import wallsd  # noqa: F401  (first: OpenBLAS spin time)
+import numpy as np
+import scipy.linalg as sla
+
+from wallsd.dynamics.simulation import Simulation
+from wallsd.experiments.couette import couette_cell
+from wallsd.hydro.linalg import spd_inverse
+
+HEADER = ("| N | L / a | table s (once) | build ms | build / cho | inverse / cho | cached solve / cho | "
+          "Heun step, refresh 0: ms | / cho | Heun step, refresh 0.1 a: ms | / cho | cho(6N) ms | peak GiB |\n"
+          "|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+
+
+def best(f, n):
+    t = np.inf
+    for _ in range(n):
+        t0 = time.perf_counter()
+        f()
+        t = min(t, time.perf_counter() - t0)
+    return t
+
+
+def step_time(sc, refresh, steps):
+    sc = sc.replace(numerics=replace(sc.numerics, far_field_refresh=refresh),
+                    run=replace(sc.run, duration=None, steps=10**6, dt=0.1))
+    sim = Simulation(sc)
+    sim.run(1)  # warm-up: tables, compilation
+    t0 = time.perf_counter()
+    sim.run(steps)
+    return (time.perf_counter() - t0) / steps
+
+
+def row(spec):
+    n, square = (int(spec.split(":")[0]), spec.endswith(":square"))
+    height = float(np.sqrt(n * np.pi / 0.4)) if square else 19.6
+    sc = couette_cell(n, 0.4, height=height, seed=2, repulsion=(0.01, 227.0), far_field="tabulated")
+    model = wallsd.Model(sc)
+    pos = np.asarray(sc.spheres.positions)
+    t0 = time.perf_counter()
+    M = model.far_field_matrix(pos, check=False)  # builds the tables
+    t_table = time.perf_counter() - t0
+    reps = 5 if n <= 200 else 2
+    t_build = best(lambda: model.far_field_matrix(pos, check=False), reps)
+    t_inv = best(lambda: spd_inverse(M, "M"), reps)
+    model.solve(pos)
+    t_cached = best(lambda: model.solve(pos), reps)  # the far field cached (same positions)
+    m = 6 * n
+    A = np.random.default_rng(0).normal(size=(m, m))
+    A = A @ A.T + m * np.eye(m)
+    cho = best(lambda: sla.cho_factor(A), 7 if n <= 400 else 3)
+    del A, M, model
+    steps = 10 if n <= 200 else 3
+    h0 = step_time(sc, 0.0, steps)
+    h1 = step_time(sc, 0.1, steps)
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 2**20
+    L = sc.walls.period
+    return (f"| {n} | {L:.1f} | {t_table:.1f} | {t_build * 1e3:.1f} | {t_build / cho:.1f} | {t_inv / cho:.1f} | "
+            f"{t_cached / cho:.1f} | {h0 * 1e3:.0f} | {h0 / cho:.1f} | {h1 * 1e3:.0f} | {h1 / cho:.1f} | "
+            f"{cho * 1e3:.2f} | {peak:.1f} |")
+
+
+def main(specs):
+    print(f"# walls_scaling, {time.strftime('%Y-%m-%d')}\n")
+    print(HEADER)
+    for s in specs:
+        print(row(s), flush=True)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:] or ["49", "200", "400"])
