@@ -13,7 +13,9 @@ repulsion of the default run. Columns:
 * solve, cached far field: lubrication, particle-wall lubrication and the partitioned solve;
 * Heun step: two solves, with the far field rebuilt at both stages (refresh 0: every solve
   builds and inverts) and with refresh 0.1 a (the default run: one build per step or fewer);
-  measured over whole steps of a run (`Simulation.run`, no writers), after one warm-up step;
+  measured over whole steps (the solve at the state, then the integrator's step: what one
+  iteration of `Simulation.run` does, without writers), after one warm-up step; with refresh
+  0.1 a the far-field builds per step are given;
 * peak GiB: the process's maximum resident set after the row (includes the tables).
 
 Usage: python benchmarks/walls_scaling.py [N | N:square ...]   (default 49 200 400)
@@ -50,14 +52,28 @@ def best(f, n):
     return t
 
 
-def step_time(sc, refresh, steps):
+def step_time(sc, refresh, steps, tables):
+    """Seconds per Heun step: what one iteration of `Simulation.run` computes (the solve at the
+    state, then the integrator's step with its predictor solve), without writers."""
     sc = sc.replace(numerics=replace(sc.numerics, far_field_refresh=refresh),
                     run=replace(sc.run, duration=None, steps=10**6, dt=0.1))
-    sim = Simulation(sc)
-    sim.run(1)  # warm-up: tables, compilation
+    model = wallsd.Model(sc)
+    model.wall_table = tables  # built once per row
+    sim = Simulation(model)
+
+    def velocity(p):
+        return model.solve(p).velocities
+
+    def one(state):
+        sol = model.solve(state.positions)
+        return sim.integrator.step(velocity, state, sol.velocities, until=None)[0]
+
+    state = one(sim.state)  # warm-up
+    builds = model.far.builds
     t0 = time.perf_counter()
-    sim.run(steps)
-    return (time.perf_counter() - t0) / steps
+    for _ in range(steps):
+        state = one(state)
+    return (time.perf_counter() - t0) / steps, (model.far.builds - builds) / steps
 
 
 def row(spec):
@@ -72,20 +88,23 @@ def row(spec):
     reps = 5 if n <= 200 else 2
     t_build = best(lambda: model.far_field_matrix(pos, check=False), reps)
     t_inv = best(lambda: spd_inverse(M, "M"), reps)
-    model.solve(pos)
-    t_cached = best(lambda: model.solve(pos), reps)  # the far field cached (same positions)
+    cached = wallsd.Model(sc.replace(numerics=replace(sc.numerics, far_field_refresh=1e9)))
+    cached.wall_table = model.wall_table  # the same tables
+    cached.solve(pos)  # builds once
+    t_cached = best(lambda: cached.solve(pos), reps)  # then the far field and its inverse are cached
     m = 6 * n
     A = np.random.default_rng(0).normal(size=(m, m))
     A = A @ A.T + m * np.eye(m)
     cho = best(lambda: sla.cho_factor(A), 7 if n <= 400 else 3)
-    del A, M, model
+    tables = model.wall_table
+    A = M = model = cached = None  # free the dense matrices before the runs
     steps = 10 if n <= 200 else 3
-    h0 = step_time(sc, 0.0, steps)
-    h1 = step_time(sc, 0.1, steps)
+    h0, _ = step_time(sc, 0.0, steps, tables)
+    h1, b1 = step_time(sc, 0.1, steps, tables)
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 2**20
     L = sc.walls.period
     return (f"| {n} | {L:.1f} | {t_table:.1f} | {t_build * 1e3:.1f} | {t_build / cho:.1f} | {t_inv / cho:.1f} | "
-            f"{t_cached / cho:.1f} | {h0 * 1e3:.0f} | {h0 / cho:.1f} | {h1 * 1e3:.0f} | {h1 / cho:.1f} | "
+            f"{t_cached / cho:.1f} | {h0 * 1e3:.0f} | {h0 / cho:.1f} | {h1 * 1e3:.0f} ({b1:.1f} builds) | {h1 / cho:.1f} | "
             f"{cho * 1e3:.2f} | {peak:.1f} |")
 
 

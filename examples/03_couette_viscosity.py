@@ -6,8 +6,8 @@ areal fraction phi_A = 0.4, a/H = 0.051 (H = L = 19.6 a), set velocity, two-sphe
 particle-wall lubrication. The relative viscosity from the wall force and from the stresslets is
 recorded at every step; the times when a lubrication-connected cluster spans the gap from wall
 to wall are marked (the bursts of the seed's figure). The run file goes to
-``out_dir/03_run.h5`` (render it with ``wallsd render``). The full run (t = 1000) takes about
-4 minutes on a 2-core machine (README); ``smoke=True`` runs 9 spheres for a few steps (seconds).
+``out_dir/03_run.h5`` (render it with ``wallsd render``). The full run (t = 1000) is the default
+run plus the cluster analysis and plots (README; benchmarks/examples_full.py times it); ``smoke=True`` runs 9 spheres for a few steps (seconds).
 """
 
 from pathlib import Path

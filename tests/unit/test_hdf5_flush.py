@@ -8,44 +8,11 @@ import pytest
 
 import wallsd
 from wallsd.dynamics.simulation import Simulation
+from tests.test_cli import SCENE as CLI_SCENE
+from tests.test_sweep import _Interrupt, _StopAt  # a writer that interrupts a run (in process)
 from wallsd.io.hdf5 import H5Writer, flush_interval, read_state
 
-SCENE = """
-name = "pair"
-[spheres]
-positions = [[0.0, 0.0, 0.0], [2.5, 0.6, 0.0], [-3.0, -0.5, 0.0]]
-radius = 1.0
-[flow]
-shear_rate = 1.0
-[interparticle]
-F0 = 1.0
-tau = 50.0
-[run]
-dt = 0.05
-steps = 40
-output = "pair.h5"
-"""
-
-
-class _Stop(Exception):
-    pass
-
-
-class _StopAt:
-    """A writer that interrupts the run after ``n`` checkpoints (a crash mid-run, in process)."""
-
-    def __init__(self, n):
-        self.n = n
-
-    def frame(self, frame):
-        pass
-
-    def checkpoint(self, state, model_state):
-        if state.step >= self.n:
-            raise _Stop
-
-    def close(self):
-        pass
+SCENE = CLI_SCENE.replace("steps = 10", "steps = 40")  # the three-sphere scene of the CLI tests
 
 
 class _Spy(H5Writer):
@@ -64,7 +31,7 @@ def _run(tmp_path, name, seconds, stop=None):
     sim.writers = [w] + ([_StopAt(stop)] if stop else [])
     try:
         sim.run()
-    except _Stop:
+    except _Interrupt:
         pass
     return w
 

@@ -205,8 +205,8 @@ def default_scene() -> Scene:
     once (`wallsd.walls.table`: averaged over the patch columns); Heun steps dt <= 1 (tolerance
     1e-3 a) to t = 1000 -- the seed's whole viscosity trace -- with the far field refreshed every
     0.1 a of relative motion (multiple time stepping: measured to cost < 1e-4 a in the positions,
-    benchmarks/couette.py). About 3.5 minutes on a 2-core machine (measured 2026-12-15: 2519
-    steps, 209 s; the same run as example 03).
+    benchmarks/couette.py). About a minute on a 2-core machine (measured 2026-12-18: 2572 steps,
+    65 s with the table built; the same run as example 03).
     """
     return couette_cell(49, 0.4, seed=1, duration=1000.0, dt=1.0, far_field_refresh=0.1, repulsion=(0.01, 227.0),
                         far_field="tabulated", output="wallsd_default.h5", name="classic-couette-cell")

@@ -47,7 +47,7 @@ def pair_corrections(x1, a1, x2, a2, dofs_local: np.ndarray, level: str, *, copl
     r = np.linalg.norm(x2 - x1, axis=1)
     s = 2.0 * r / (a1 + a2)
     f1 = np.ascontiguousarray(resistance_scalars(s, a2 / a1))
-    f2 = np.ascontiguousarray(resistance_scalars(s, a1 / a2))
+    f2 = f1 if np.array_equal(a1, a2) else np.ascontiguousarray(resistance_scalars(s, a1 / a2))
     R2B = np.empty((P, 22, 22))
     M2 = np.empty((P, 22, 22))
     batched_pairs(x1, a1, x2, a2, f1, f2, R2B, M2)

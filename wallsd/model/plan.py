@@ -157,7 +157,9 @@ def make_plan(scene: Scene, *, route: str | None = None, walls=None) -> Plan:
             nr = len(np.unique(scene.spheres.radii))
             rows = p * Y_NODES * dofs.per_sphere
             table_bytes = 4.0 * sw.columns.n * rows * rows / p * nr * nr  # float32
-            wall_bytes += table_bytes + 16.0 * (sw.columns.n / 2 + 1) * (n_unk / sw.columns.n) * rows * 2
+            # the combined tables (`pair_table`) are kept; each wall table while its own is built
+            wall_bytes += (table_bytes * (1.0 + 1.0 / (nr * nr))
+                           + 16.0 * (sw.columns.n / 2 + 1) * (n_unk / sw.columns.n) * rows * 2)
             terms.append(f"wall correction tabulated once per cell in (dx, y_i, y_j), averaged over the patch "
                          f"columns ({nr * nr} table(s) of {table_bytes / nr / nr / 2**20:.0f} MiB)")
     n = float(dofs.size)

@@ -204,48 +204,6 @@ def _stencils(pos, ys):
     return j0, w
 
 
-@njit(cache=True, parallel=True)
-def interpolate_pairs(pos_t, pos_s, L, spacing, ys, values, symmetric, out):
-    """out (Nt m, Ns m) = T interpolated at every pair (target i, source j), dx = x_i - x_j mod L.
-    ``symmetric`` (pos_t is pos_s, one radius): pairs j >= i only, the block (j, i) = (i, j)^T
-    (T(-dx, y_j, y_i) = T(dx, y_i, y_j)^T)."""
-    Nt = pos_t.shape[0]
-    Ns = pos_s.shape[0]
-    nu = values.shape[0]
-    m = values.shape[3]
-    mm = m * m
-    flat = values.reshape(nu, values.shape[1], values.shape[2], mm)
-    jt, wt = _stencils(pos_t, ys)
-    js, ws = _stencils(pos_s, ys)
-    nodes_u = np.arange(4) * 1.0
-    for k in prange(Nt):
-        i = _balanced(k, Nt)
-        wu = np.empty(4)
-        acc = np.empty(mm)
-        ji = jt[i]
-        j0 = i if symmetric else 0
-        for j in range(j0, Ns):
-            jj = js[j]
-            u = ((pos_t[i, 0] - pos_s[j, 0]) % L) / spacing
-            u0 = int(np.floor(u)) - 1
-            _lagrange4(u - u0, nodes_u, 0, wu)
-            acc[:] = 0.0
-            for a in range(4):
-                ua = (u0 + a) % nu
-                for b in range(4):
-                    wab = wu[a] * wt[i, b]
-                    for c in range(4):
-                        w = wab * ws[j, c]
-                        row = flat[ua, ji + b, jj + c]
-                        for e in range(mm):
-                            acc[e] += w * row[e]
-            for p in range(m):
-                for q in range(m):
-                    out[i * m + p, j * m + q] = acc[p * m + q]
-                    if symmetric:
-                        out[j * m + q, i * m + p] = acc[p * m + q]
-
-
 #: Grid of the spheres' image remainder (the exact periodic sum beyond the images of `WINDOW`,
 #: smooth on |x0| <= L/2: its nearest singularity is L/2 away): points per period in x0 (even, so
 #: that no node is at r = 0, where the difference of the two sums is 0/0) and the same spacing
@@ -511,18 +469,6 @@ class TabulatedWalls:
             _scatter(out, ia, ib, m, blk)
         if not single:  # the (a, b) and (b, a) tables agree to their interpolation error only
             out = 0.5 * (out + out.T)
-        return out
-
-    def correction(self, positions: np.ndarray, dofs: DofMap) -> np.ndarray:
-        """The interpolated wall correction C (ns, ns) of a monolayer configuration."""
-        pos = np.ascontiguousarray(positions, float)
-        out = np.zeros((dofs.size, dofs.size))
-        for a, ia, b, ib in self._pairs():
-            t = self.table(a, b)
-            blk = np.zeros((len(ia) * dofs.per_sphere, len(ib) * dofs.per_sphere))
-            interpolate_pairs(np.ascontiguousarray(pos[ia]), np.ascontiguousarray(pos[ib]), t.period, t.spacing,
-                              t.ys, t.values, a == b, blk)
-            _scatter(out, ia, ib, dofs.per_sphere, blk)
         return out
 
 
