@@ -21,8 +21,8 @@ import tracemalloc
 
 import wallsd  # noqa: F401  (first, before numpy: it sets OpenBLAS's spin time, see wallsd/__init__.py)
 import numpy as np
-import scipy.linalg as sla
 
+from _timing import cholesky_baseline
 from wallsd.experiments.couette import couette_cell
 from wallsd.model.build import _graded, build_walls
 
@@ -71,14 +71,7 @@ def measure(n, patch_size=1.0, growth=1.4):
     peak = tracemalloc.get_traced_memory()[1] / 2**20
     tracemalloc.stop()
     _graded.cache_clear()
-    m = 6 * n
-    A = np.random.default_rng(0).normal(size=(m, m))
-    A = A @ A.T + m * np.eye(m)
-    t_cho = np.inf
-    for _ in range(7):
-        t0 = time.perf_counter()
-        sla.cho_factor(A)
-        t_cho = min(t_cho, time.perf_counter() - t0)
+    t_cho = cholesky_baseline(6 * n, 7)
     s = ", ".join(f"{k} {v * 1e3:.1f} ms" for k, v in split.items())
     return (f"| {n} | {patch_size:g} / {growth:g} | {w.n_patches} | {t_walls:.2f} | {t_build:.3f} | {t_cached:.4f} | "
             f"{s} | {t_cho:.2e} | {t_build / t_cho:.0f} | {t_cached / t_cho:.1f} | "

@@ -26,8 +26,8 @@ import time
 
 import wallsd  # noqa: F401  (first: OpenBLAS spin time)
 import numpy as np
-import scipy.linalg as sla
 
+from _timing import cholesky_baseline
 from wallsd.dofs import DofMap
 from wallsd.walls import slit
 from wallsd.walls.slit import graded_walls, wall_corrected_mobility
@@ -42,18 +42,6 @@ def classic_positions():
     return np.asarray(sc.spheres.positions), np.asarray(sc.spheres.radii)
 
 
-def cho_time(n):
-    rng = np.random.default_rng(0)
-    A = rng.normal(size=(n, n))
-    A = A @ A.T + n * np.eye(n)
-    best = np.inf
-    for _ in range(20):
-        t0 = time.perf_counter()
-        sla.cho_factor(A)
-        best = min(best, time.perf_counter() - t0)
-    return best
-
-
 def rel(a, b):
     return float(np.abs(a - b).max() / np.abs(b).max())
 
@@ -61,7 +49,7 @@ def rel(a, b):
 def main():
     pos, rad = classic_positions()
     d = DofMap(len(pos), symmetry="monolayer")
-    cho = cho_time(d.size)
+    cho = cholesky_baseline(d.size, 20)
     print(f"# walls_exact, {time.strftime('%Y-%m-%d')}; one Cholesky of the {d.size} particle unknowns: "
           f"{cho * 1e3:.2f} ms\n")
     print("| check | setting | result |\n|---|---|---|")

@@ -32,8 +32,8 @@ from dataclasses import replace
 
 import wallsd  # noqa: F401  (first: OpenBLAS spin time)
 import numpy as np
-import scipy.linalg as sla
 
+from _timing import best, cholesky_baseline
 from wallsd.dynamics.simulation import Simulation
 from wallsd.experiments.couette import couette_cell
 from wallsd.hydro.linalg import spd_inverse
@@ -41,15 +41,6 @@ from wallsd.hydro.linalg import spd_inverse
 HEADER = ("| N | L / a | table s (once) | build ms | build / cho | inverse / cho | cached solve / cho | "
           "Heun step, refresh 0: ms | / cho | Heun step, refresh 0.1 a: ms | / cho | cho(6N) ms | peak GiB |\n"
           "|---|---|---|---|---|---|---|---|---|---|---|---|---|")
-
-
-def best(f, n):
-    t = np.inf
-    for _ in range(n):
-        t0 = time.perf_counter()
-        f()
-        t = min(t, time.perf_counter() - t0)
-    return t
 
 
 def step_time(sc, refresh, steps, tables):
@@ -92,12 +83,9 @@ def row(spec):
     cached.wall_table = model.wall_table  # the same tables
     cached.solve(pos)  # builds once
     t_cached = best(lambda: cached.solve(pos), reps)  # then the far field and its inverse are cached
-    m = 6 * n
-    A = np.random.default_rng(0).normal(size=(m, m))
-    A = A @ A.T + m * np.eye(m)
-    cho = best(lambda: sla.cho_factor(A), 7 if n <= 400 else 3)
+    cho = cholesky_baseline(6 * n, 7 if n <= 400 else 3)
     tables = model.wall_table
-    A = M = model = cached = None  # free the dense matrices before the runs
+    M = model = cached = None  # free the dense matrices before the runs
     steps = 10 if n <= 200 else 3
     h0, _ = step_time(sc, 0.0, steps, tables)
     h1, b1 = step_time(sc, 0.1, steps, tables)

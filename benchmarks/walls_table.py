@@ -24,8 +24,8 @@ import time
 
 import wallsd  # noqa: F401  (first: OpenBLAS spin time)
 import numpy as np
-import scipy.linalg as sla
 
+from _timing import cholesky_baseline
 from wallsd.dofs import DofMap
 from wallsd.experiments.couette import default_scene
 from wallsd.walls.slit import graded_walls, wall_corrected_mobility
@@ -47,10 +47,7 @@ def main(quick=False):
     sc = default_scene()
     pos, rad = np.asarray(sc.spheres.positions), np.asarray(sc.spheres.radii)
     d = DofMap(len(pos), symmetry="monolayer")
-    rng = np.random.default_rng(0)
-    A = rng.normal(size=(d.size, d.size))
-    A = A @ A.T + d.size * np.eye(d.size)
-    cho, _ = best(lambda: sla.cho_factor(A), 20)
+    cho = cholesky_baseline(d.size, 20)
     print(f"# walls_table, {time.strftime('%Y-%m-%d')}; one Cholesky of {d.size} unknowns: {cho * 1e3:.2f} ms\n")
     print("| patch edge | route | table build s | table MiB | far-field build ms | build / Cholesky | "
           "err vs phase-averaged dense | err vs dense |")

@@ -1,0 +1,25 @@
+"""Shared timing helpers of the benchmark scripts (run as ``python benchmarks/<name>.py``, so this
+module is importable as ``_timing``)."""
+
+import time
+
+import numpy as np
+import scipy.linalg as sla
+
+
+def best(f, repeat):
+    """The shortest of ``repeat`` wall-clock timings of ``f()`` [s] (the machine is shared)."""
+    t = np.inf
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        f()
+        t = min(t, time.perf_counter() - t0)
+    return t
+
+
+def cholesky_baseline(n, repeat):
+    """The baseline of every ratio: one `scipy.linalg.cho_factor` of a random SPD (n, n) matrix,
+    best of ``repeat`` [s]."""
+    A = np.random.default_rng(0).normal(size=(n, n))
+    A = A @ A.T + n * np.eye(n)
+    return best(lambda: sla.cho_factor(A), repeat)
