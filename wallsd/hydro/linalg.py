@@ -22,7 +22,9 @@ Two guards keep a large problem from crashing the process:
 
 from __future__ import annotations
 
+import ctypes
 import os
+import sys
 
 import numpy as np
 import scipy.linalg as sla
@@ -30,8 +32,9 @@ from numba import njit
 
 from ..errors import SceneError, SolverError
 
-__all__ = ["RESIDUAL_TOL", "SAFE_DENSE_N", "TILE", "spd_inverse", "partitioned_solve", "cholesky_upper", "tiled_for",
-           "check_memory", "available_memory"]
+__all__ = ["RESIDUAL_TOL", "SAFE_DENSE_N", "TILE", "spd_inverse", "partitioned_solve", "PartitionedSolver",
+           "DenseOperator", "cholesky_upper", "tiled_for",
+           "check_memory", "available_memory", "retain_freed_memory"]
 
 #: Relative residual above which a solve is rejected.
 RESIDUAL_TOL = 1e-8
@@ -106,6 +109,35 @@ def available_memory() -> int | None:
         return None
 
 
+_RETAINED = None
+
+
+def retain_freed_memory() -> bool:
+    """Ask glibc's malloc to keep freed memory for reuse: no ``mmap`` for large blocks (M_MMAP_MAX
+    = 0) and no trimming of the heap top below 2 GiB (M_TRIM_THRESHOLD). Process-wide, once;
+    called by `wallsd.Model`. Returns whether it is in effect.
+
+    Why: every solve allocates and frees dense blocks of tens to hundreds of MB. glibc serves
+    each with a fresh ``mmap`` and returns it on free, so every block is faulted in anew; on
+    this project's virtual machines a first touch costs about 10 us per 4 KiB page (a 72 MB
+    block 0.7 s, measured 2026-12-18: np.abs of a 3000 x 3000 array 0.94 s fresh, 0.02 s in
+    reused memory), a third of an N = 1000 step. Reused heap memory is faulted once. The cost:
+    the process keeps its peak memory until it exits. ``WALLSD_MALLOC=default`` (or off, 0)
+    leaves malloc as it is; a platform without glibc's mallopt is left as it is.
+    """
+    global _RETAINED
+    if _RETAINED is None:
+        _RETAINED = False
+        if os.environ.get("WALLSD_MALLOC", "").strip().lower() not in ("default", "off", "0", "no") \
+                and sys.platform.startswith("linux"):
+            try:
+                libc = ctypes.CDLL("libc.so.6")
+                _RETAINED = bool(libc.mallopt(-4, 0) == 1 and libc.mallopt(-1, 2**31 - 1) == 1)
+            except (OSError, AttributeError):
+                _RETAINED = False
+    return _RETAINED
+
+
 def check_memory(nbytes: float, what: str, advice: str, *, fraction: float = 0.8) -> None:
     """Raise SceneError when ``nbytes`` exceeds ``fraction`` of the available memory (before the
     work starts: a refusal, not a crash or a swap storm)."""
@@ -115,12 +147,20 @@ def check_memory(nbytes: float, what: str, advice: str, *, fraction: float = 0.8
                          f"available; {advice}")
 
 
-def _factor_spd(A: np.ndarray, what: str):
-    """``(U, False)`` (the `scipy.linalg.cho_solve` layout) of SPD A, or a SolverError."""
+def _factor_spd(A: np.ndarray, what: str, *, overwrite: bool = False):
+    """``(U, False)`` (the `scipy.linalg.cho_solve` layout) of SPD A, or a SolverError.
+    ``overwrite``: A (symmetric, owned by the caller) may be destroyed and U is then only
+    meaningful in its upper triangle (all that potrs and pocon read); saves a copy."""
     if not np.all(np.isfinite(A)):
         raise SolverError(f"{what} contains NaN or inf (array must not contain infs or NaNs); check the "
                           "configuration")
     try:
+        if overwrite and not tiled_for(A.shape[0]):
+            c, info = sla.lapack.dpotrf(A.T if A.flags.c_contiguous else A, lower=False, clean=False,
+                                        overwrite_a=True)
+            if info != 0:
+                raise np.linalg.LinAlgError(f"matrix not positive definite (row {info})")
+            return c, False
         return cholesky_upper(A), False
     except np.linalg.LinAlgError:
         raise SolverError(
@@ -176,35 +216,83 @@ def mirror_upper(A: np.ndarray, block: int = 64) -> np.ndarray:
     return A
 
 
-def _rcond(c, A) -> float:
-    anorm = float(np.abs(A).sum(axis=0).max())
+def _one_norm(A: np.ndarray) -> float:
+    return float(np.abs(A).sum(axis=0).max())
+
+
+def _rcond(c, anorm: float) -> float:
+    """LAPACK's reciprocal condition estimate from the factor ``c`` and the 1-norm of A."""
     rcond, info = sla.lapack.dpocon(c[0], anorm, uplo="L" if c[1] else "U")
     return float(rcond)
 
 
-def partitioned_solve(A: np.ndarray, known_x: np.ndarray, x: np.ndarray, y: np.ndarray, what: str):
-    """Solve ``y = A x`` for symmetric positive definite A, x known where ``known_x`` and y known
-    elsewhere. Returns the completed (x, y) and diagnostics. ``x`` and ``y`` are not modified."""
-    Pk = np.nonzero(known_x)[0]
-    Qk = np.nonzero(~known_x)[0]
-    x = np.array(x, dtype=float)
-    y = np.array(y, dtype=float)
-    diag = {"factored_size": len(Qk), "residual": 0.0, "rcond": 1.0}
-    if len(Qk):
-        AQQ = A[np.ix_(Qk, Qk)]
-        rhs = y[Qk] - A[np.ix_(Qk, Pk)] @ x[Pk]
-        c = _factor_spd(AQQ, what)
-        xQ = sla.cho_solve(c, rhs)
-        res = np.linalg.norm(AQQ @ xQ - rhs)
-        scale = np.linalg.norm(rhs)
-        diag["residual"] = float(res / scale) if scale > 0 else float(res)
-        diag["rcond"] = _rcond(c, AQQ)
-        if not np.all(np.isfinite(xQ)) or diag["residual"] > RESIDUAL_TOL:
-            raise SolverError(
-                f"{what}: solve residual {diag['residual']:.3g} exceeds {RESIDUAL_TOL:g} "
-                f"(reciprocal condition {diag['rcond']:.3g}); the configuration is too stiff "
-                "to solve reliably"
-            )
-        x[Qk] = xQ
-    y[Pk] = A[np.ix_(Pk, Pk)] @ x[Pk] + (A[np.ix_(Pk, Qk)] @ x[Qk] if len(Qk) else 0.0)
-    return x, y, diag
+class DenseOperator:
+    """A dense symmetric matrix for `PartitionedSolver`: its principal block and products."""
+
+    def __init__(self, A: np.ndarray):
+        self.A = A
+        self.shape = A.shape
+
+    def principal(self, Q: np.ndarray) -> np.ndarray:
+        return self.A[np.ix_(Q, Q)]
+
+    def matvec(self, x: np.ndarray) -> np.ndarray:
+        return self.A @ x
+
+
+class PartitionedSolver:
+    """Solves ``y = A x`` for a symmetric positive definite A, x known where ``known_x`` and y
+    known elsewhere; the unknowns' principal block ``A_QQ`` is factored once (on the first solve)
+    and reused by later right-hand sides (two ambient flows of a set-force step).
+
+    ``A`` is a dense array or an operator with ``principal(Q)`` (dense ``A[Q, Q]``), ``matvec(x)``
+    and ``shape`` (e.g. `wallsd.hydro.resistance.ResistanceOperator`, which never forms A).
+    """
+
+    def __init__(self, A, known_x: np.ndarray, what: str):
+        self.op = DenseOperator(A) if isinstance(A, np.ndarray) else A
+        self.known = np.asarray(known_x, dtype=bool)
+        self.Q = np.nonzero(~self.known)[0]
+        self.what = what
+        self._factor = None
+
+    def _factored(self):
+        if self._factor is None:
+            AQQ = self.op.principal(self.Q)  # a fresh array: factored in place
+            anorm = _one_norm(AQQ)
+            c = _factor_spd(AQQ, self.what, overwrite=True)
+            self._factor = (c, _rcond(c, anorm))
+        return self._factor
+
+    def solve(self, x: np.ndarray, y: np.ndarray):
+        """The completed (x, y) and diagnostics (``factored_size``, ``residual``, ``rcond``);
+        ``x`` and ``y`` are not modified."""
+        Q = self.Q
+        x = np.array(x, dtype=float)
+        y = np.array(y, dtype=float)
+        diag = {"factored_size": len(Q), "residual": 0.0, "rcond": 1.0}
+        if len(Q):
+            x[Q] = 0.0
+            rhs = y[Q] - self.op.matvec(x)[Q]
+            c, diag["rcond"] = self._factored()
+            x[Q] = sla.cho_solve(c, rhs, check_finite=False)
+        Ax = self.op.matvec(x)
+        if len(Q):  # the residual of the whole system, A x against the known y
+            res = np.linalg.norm(Ax[Q] - y[Q])
+            scale = np.linalg.norm(rhs)
+            diag["residual"] = float(res / scale) if scale > 0 else float(res)
+            if not np.all(np.isfinite(x[Q])) or not diag["residual"] <= RESIDUAL_TOL:
+                raise SolverError(
+                    f"{self.what}: solve residual {diag['residual']:.3g} exceeds {RESIDUAL_TOL:g} "
+                    f"(reciprocal condition {diag['rcond']:.3g}); the configuration is too stiff "
+                    "to solve reliably"
+                )
+        P = np.nonzero(self.known)[0]
+        y[P] = Ax[P]
+        return x, y, diag
+
+
+def partitioned_solve(A, known_x: np.ndarray, x: np.ndarray, y: np.ndarray, what: str):
+    """Solve ``y = A x`` once (`PartitionedSolver`). Returns the completed (x, y) and
+    diagnostics. ``x`` and ``y`` are not modified."""
+    return PartitionedSolver(A, known_x, what).solve(x, y)

@@ -71,10 +71,10 @@ def pair_corrections(x1, a1, x2, a2, dofs_local: np.ndarray, level: str, *, copl
     return np.ascontiguousarray(D if coplanar else D[:, sel][:, :, sel])
 
 
-def lubrication_correction(positions: np.ndarray, radii: np.ndarray, dofs: DofMap, cutoff: float,
-                           period: float | None = None, out: np.ndarray | None = None) -> np.ndarray:
-    """Dense (n, n) sum over pairs with ``xi < cutoff`` of ``R2B - R2B_inf``, laid out by
-    ``dofs``; added into ``out`` (n, n) in place and returned when given (no dense temporary).
+def lubrication_pairs(positions: np.ndarray, radii: np.ndarray, dofs: DofMap, cutoff: float,
+                      period: float | None = None):
+    """The pairs with ``xi < cutoff`` and their ``R2B - R2B_inf``: ``(i, j, D)`` with D (P, 2m, 2m)
+    laid out by ``dofs`` (sphere i then sphere j; j's centre is the minimum image).
 
     Raises
     ------
@@ -83,11 +83,10 @@ def lubrication_correction(positions: np.ndarray, radii: np.ndarray, dofs: DofMa
     SceneError
         a close pair's radius ratio is outside the tabulated range `RATIO_RANGE`.
     """
-    n = dofs.size
-    R = np.zeros((n, n)) if out is None else out
+    m = dofs.per_sphere
     i, j, rvec, r, xi = near_pairs(positions, radii, cutoff, period)
     if len(i) == 0:
-        return R
+        return i.astype(np.int64), j.astype(np.int64), np.zeros((0, 2 * m, 2 * m))
     if (xi <= 0).any():
         k = int(np.argmin(xi))
         raise OverlapError(
@@ -107,5 +106,17 @@ def lubrication_correction(positions: np.ndarray, radii: np.ndarray, dofs: DofMa
     ri, rj = radii[i], np.clip(radii[j], radii[i] * RATIO_RANGE[0], radii[i] * RATIO_RANGE[1])
     D = pair_corrections(positions[i], ri, positions[i] + rvec, rj, dofs.local, dofs.level,
                          coplanar=dofs.symmetry == "monolayer")
-    scatter_pairs(D, i.astype(np.int64), j.astype(np.int64), dofs.per_sphere, R)
+    return i.astype(np.int64), j.astype(np.int64), D
+
+
+def lubrication_correction(positions: np.ndarray, radii: np.ndarray, dofs: DofMap, cutoff: float,
+                           period: float | None = None, out: np.ndarray | None = None) -> np.ndarray:
+    """Dense (n, n) sum over pairs with ``xi < cutoff`` of ``R2B - R2B_inf`` (`lubrication_pairs`),
+    laid out by ``dofs``; added into ``out`` (n, n) in place and returned when given (no dense
+    temporary)."""
+    n = dofs.size
+    R = np.zeros((n, n)) if out is None else out
+    i, j, D = lubrication_pairs(positions, radii, dofs, cutoff, period)
+    if len(i):
+        scatter_pairs(D, i, j, dofs.per_sphere, R)
     return R

@@ -42,11 +42,12 @@ from ..dofs import DofMap, components_to_tensor, tensor_to_components
 from ..errors import OverlapError, SceneError, SolverError
 from ..forces import near_pairs, repulsion_forces, wall_repulsion_forces
 from ..geometry import SlitCell, minimum_image
-from ..hydro.lubrication import lubrication_correction
-from ..hydro.linalg import check_memory, partitioned_solve, spd_inverse
+from ..hydro.lubrication import lubrication_pairs
+from ..hydro.linalg import PartitionedSolver, check_memory, retain_freed_memory
+from ..hydro.resistance import NearField, ResistanceOperator, SchurInverse
 from ..hydro.mobility import mobility_matrix
 from ..scene import Scene
-from ..walls.lubrication import wall_correction
+from ..walls.lubrication import wall_blocks
 from ..walls.slit import SlitWalls, patch_forces, wall_corrected_mobility
 from ..walls.table import TABLE_ADVICE, TabulatedWalls, tabulated_mobility
 from .build import MAX_PATCHES, build_walls
@@ -225,6 +226,7 @@ class Model:
     """
 
     def __init__(self, scene: Scene, *, route: str | None = None, walls: SlitWalls | None = None):
+        retain_freed_memory()
         self.scene = scene
         w = scene.walls
         self.cell = None if w is None else SlitCell(float(w.height), float(w.period))
@@ -320,27 +322,47 @@ class Model:
 
         return self.far.matrix(positions, build)
 
-    def resistance_matrix(self, positions) -> np.ndarray:
-        """``R = (M-infinity)^-1 (+ sum over close pairs of R2B - R2B_inf when lubrication is on,
-        + the particle-wall corrections between walls)``, laid out by the plan's DofMap; (n, n)
-        symmetric. The far-field part comes from the model's cache (multiple time stepping)."""
+    def _far_inverse(self, positions) -> tuple[np.ndarray, SchurInverse]:
+        """The far-field matrix and its inverse in Schur form (`wallsd.hydro.resistance`), both
+        from the model's cache (multiple time stepping)."""
         M = self._far_matrix(positions)
 
         def invert(A):
             with self.timings("inverse"):
-                return spd_inverse(A, "the far-field grand mobility",
-                                   TABLE_ADVICE if self.wall_table is not None else None)
+                ft = self.dofs.mask([0, 1, 2, 3, 4, 5])
+                return SchurInverse(A, np.nonzero(ft)[0], np.nonzero(~ft)[0], "the far-field grand mobility",
+                                    TABLE_ADVICE if self.wall_table is not None else None)
 
-        R = self.far.inverse(invert).copy()
+        return M, self.far.inverse(invert)
+
+    def near_field(self, positions, M: np.ndarray) -> NearField | None:
+        """The sparse near field N of ``R = M^-1 + N``: pair lubrication (``R2B - R2B_inf``) and,
+        between walls, the particle-wall corrections (which use M's diagonal blocks); None
+        without ``[lubrication]``."""
         lub = self.scene.lubrication
-        if lub is not None:
-            with self.timings("lubrication"):
-                lubrication_correction(positions, self.radii, self.dofs, lub.cutoff, self.period, out=R)
-            if self.walls is not None and lub.walls:
-                with self.timings("wall_lubrication"):
-                    wall_correction(positions, self.radii, self.cell.height, float(lub.wall_cutoff), self.dofs, M,
-                                    out=R)
-        return R
+        if lub is None:
+            return None
+        near = NearField(self.n_spheres, self.dofs.per_sphere)
+        with self.timings("lubrication"):
+            near.add_pairs(*lubrication_pairs(positions, self.radii, self.dofs, lub.cutoff, self.period))
+        if self.walls is not None and lub.walls:
+            with self.timings("wall_lubrication"):
+                near.add_diagonal(*wall_blocks(positions, self.radii, self.cell.height, float(lub.wall_cutoff),
+                                               self.dofs, M))
+        return near
+
+    def resistance_operator(self, positions) -> ResistanceOperator:
+        """``R = M^-1 + N`` of one configuration as an operator (the dense block of the unknown
+        force-torque entries and products; R itself is never formed)."""
+        M, inverse = self._far_inverse(positions)
+        return ResistanceOperator(inverse, self.near_field(positions, M))
+
+    def resistance_matrix(self, positions) -> np.ndarray:
+        """``R = (M-infinity)^-1 (+ sum over close pairs of R2B - R2B_inf when lubrication is on,
+        + the particle-wall corrections between walls)``, laid out by the plan's DofMap; (n, n)
+        symmetric, dense (the solves use `resistance_operator`, which does not form it). The
+        far-field part comes from the model's cache (multiple time stepping)."""
+        return self.resistance_operator(positions).dense()
 
     # -- forces and flow ---------------------------------------------------------------------
     def external_forces(self, positions) -> np.ndarray:
@@ -369,9 +391,23 @@ class Model:
         return u, rot, 0.5 * (G + G.T)
 
     # -- the solve ---------------------------------------------------------------------------
-    def _core(self, positions, A: np.ndarray, ambient):
-        """The partitioned solve of one configuration with matrix A (M on the mobility route, R
-        on the resistance route) in the ambient flow (u (N,3), Omega (3,), E (3,3))."""
+    def _known_velocities(self) -> np.ndarray:
+        """Where the velocity-like unknowns are given: fixed spheres' force-torque entries and
+        every strain entry."""
+        ft = self.dofs.mask([0, 1, 2, 3, 4, 5])
+        return ~(ft & np.repeat(~self.fixed, self.dofs.per_sphere))
+
+    def _solver(self, positions) -> PartitionedSolver:
+        """The partitioned solver of one configuration: M on the mobility route (forces known on
+        the free force-torque entries), R on the resistance route (velocities known elsewhere)."""
+        known_V = self._known_velocities()
+        if self.plan.route == "mobility":
+            return PartitionedSolver(self._far_matrix(positions), ~known_V, "the grand mobility block")
+        return PartitionedSolver(self.resistance_operator(positions), known_V, "the grand resistance block")
+
+    def _core(self, positions, solver: PartitionedSolver, ambient):
+        """The partitioned solve of one configuration (`_solver`, its factor shared by the calls
+        of one configuration) in the ambient flow (u (N,3), Omega (3,), E (3,3))."""
         dofs = self.dofs
         s = self.scene.spheres
         n = self.n_spheres
@@ -386,14 +422,11 @@ class Model:
             -e_inf if dofs.has_stresslets else None,
         )
         P = dofs.pack(np.where(free[:, None], f_ext, 0.0), np.where(free[:, None], s.torques, 0.0), None)
-        ft = dofs.mask([0, 1, 2, 3, 4, 5])
-        free_g = np.repeat(free, dofs.per_sphere)
-        known_V = ~(ft & free_g)  # V known on fixed FT entries and on all strain entries
         with self.timings("solve"):
             if self.plan.route == "mobility":
-                P, V, diag = partitioned_solve(A, ~known_V, P, V, "the grand mobility block")
+                P, V, diag = solver.solve(P, V)
             else:
-                V, P, diag = partitioned_solve(A, known_V, V, P, "the grand resistance block")
+                V, P, diag = solver.solve(V, P)
         dU, dOm, _ = dofs.unpack(V)
         F, L, Sc = dofs.unpack(P)
         U = dU + u_inf
@@ -429,10 +462,7 @@ class Model:
         Solution (sign conventions in this module's docstring)
         """
         x = self.check_positions(self.scene.spheres.positions if positions is None else positions)
-        if self.plan.route == "mobility":
-            A = self._far_matrix(x)
-        else:
-            A = self.resistance_matrix(x)
+        A = self._solver(x)
         if self.cell is None:
             U, Om, S, F, L, diag = self._core(x, A, self.ambient(x))
             return Solution(U, Om, S, F, L, self.plan, diag, positions=x)

@@ -227,28 +227,24 @@ def near_wall_items(positions, radii, height: float, cutoff: float):
     return ii, ww, gaps[ii, ww]
 
 
-def wall_correction(positions, radii, height: float, cutoff: float, dofs: DofMap, M: np.ndarray,
-                    out: np.ndarray | None = None) -> np.ndarray:
-    """Dense (n, n) particle-wall corrections of spheres (``positions`` (N, 3), ``radii`` (N,)
-    [length]) between the walls y = 0 and y = ``height``, laid out by ``dofs``: for each sphere
-    within ``cutoff`` (scaled wall gap) of a wall, in its diagonal block,
+def wall_blocks(positions, radii, height: float, cutoff: float, dofs: DofMap, M: np.ndarray):
+    """The particle-wall corrections of spheres (``positions`` (N, 3), ``radii`` (N,) [length])
+    between the walls y = 0 and y = ``height``: ``(spheres, blocks)``, one (m, m) block in the
+    diagonal of each sphere within ``cutoff`` (scaled wall gap) of a wall,
 
         R_target - (M_ii)^-1 + w(eps) [ (M_ii)^-1 - R_target,Blake ]
 
     where ``M`` is the far-field (wall-corrected) grand mobility the resistance is built from,
     ``M_ii`` its diagonal block (the patch model's own lone-sphere far field), ``R_target,Blake``
     the same superposition of one-wall far fields, and ``w`` the `blend` weight of the smallest
-    gap (module docstring). Added into ``out`` (n, n) in place and returned when given (the
-    correction is block diagonal: no dense temporary)."""
-    n = dofs.size
-    R = np.zeros((n, n)) if out is None else out
+    gap (module docstring)."""
     cutoff = float(cutoff)
+    m = dofs.per_sphere
     ii, ww, eps = near_wall_items(positions, radii, height, cutoff)
     if len(ii) == 0:
-        return R
+        return np.zeros(0, np.int64), np.zeros((0, m, m))
     a = np.asarray(radii, float)
     sel = np.asarray(dofs.local)
-    m = dofs.per_sphere
     # one vectorised evaluation for every (sphere, wall) item, then the per-sphere superposition
     f, ff = _plane_and_far_scalars(eps)
     spheres, inv = np.unique(ii, return_inverse=True)
@@ -274,5 +270,18 @@ def wall_correction(positions, radii, height: float, cutoff: float, dofs: DofMap
     np.minimum.at(gmin, inv, eps)
     w = blend(gmin, cutoff)[:, None, None]
     dR = Rt - Rm + w * (Rm - Rb)
-    R[idx[:, :, None], idx[:, None, :]] += 0.5 * (dR + np.swapaxes(dR, 1, 2))
+    return spheres.astype(np.int64), 0.5 * (dR + np.swapaxes(dR, 1, 2))
+
+
+def wall_correction(positions, radii, height: float, cutoff: float, dofs: DofMap, M: np.ndarray,
+                    out: np.ndarray | None = None) -> np.ndarray:
+    """Dense (n, n) particle-wall corrections (`wall_blocks`), laid out by ``dofs``; added into
+    ``out`` (n, n) in place and returned when given (the correction is block diagonal: no dense
+    temporary)."""
+    n = dofs.size
+    R = np.zeros((n, n)) if out is None else out
+    spheres, blocks = wall_blocks(positions, radii, height, cutoff, dofs, M)
+    if len(spheres):
+        idx = spheres[:, None] * dofs.per_sphere + np.arange(dofs.per_sphere)[None, :]
+        R[idx[:, :, None], idx[:, None, :]] += blocks
     return R
