@@ -9,7 +9,9 @@ repulsion of the default run. Columns:
 * table s: the wall table and the spheres' remainder, once per cell (no disk cache);
 * build: the far-field mobility of one configuration as the resistance route builds it (its
   positive definiteness is proven by the inverse that follows, not by a second Cholesky);
-* inverse: the explicit M^-1 of the resistance route;
+* inverse: the far-field inverse of the resistance route, in Schur form on the force-torque and
+  stresslet entries (`wallsd.hydro.resistance.SchurInverse`); full inverse: potrf + potri of the
+  whole M (the route before 2026-12-18), for comparison;
 * solve, cached far field: lubrication, particle-wall lubrication and the partitioned solve;
 * Heun step: two solves, with the far field rebuilt at both stages (refresh 0: every solve
   builds and inverts) and with refresh 0.1 a (the default run: one build per step or fewer);
@@ -37,10 +39,12 @@ from _timing import best, cholesky_baseline
 from wallsd.dynamics.simulation import Simulation
 from wallsd.experiments.couette import couette_cell
 from wallsd.hydro.linalg import spd_inverse
+from wallsd.hydro.resistance import SchurInverse
 
-HEADER = ("| N | L / a | table s (once) | build ms | build / cho | inverse / cho | cached solve / cho | "
-          "Heun step, refresh 0: ms | / cho | Heun step, refresh 0.1 a: ms | / cho | cho(6N) ms | peak GiB |\n"
-          "|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+HEADER = ("| N | L / a | table s (once) | build ms | build / cho | inverse / cho | full inverse / cho | "
+          "cached solve / cho | Heun step, refresh 0: ms | / cho | Heun step, refresh 0.1 a: ms | / cho | "
+          "cho(6N) ms | peak GiB |\n"
+          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
 
 
 def step_time(sc, refresh, steps, tables):
@@ -78,7 +82,10 @@ def row(spec):
     t_table = time.perf_counter() - t0
     reps = 5 if n <= 200 else 2
     t_build = best(lambda: model.far_field_matrix(pos, check=False), reps)
-    t_inv = best(lambda: spd_inverse(M, "M"), reps)
+    ft = model.dofs.mask([0, 1, 2, 3, 4, 5])
+    f, s = np.nonzero(ft)[0], np.nonzero(~ft)[0]
+    t_inv = best(lambda: SchurInverse(M, f, s, "M"), reps)
+    t_full = best(lambda: spd_inverse(M, "M"), reps)
     cached = wallsd.Model(sc.replace(numerics=replace(sc.numerics, far_field_refresh=1e9)))
     cached.wall_table = model.wall_table  # the same tables
     cached.solve(pos)  # builds once
@@ -92,7 +99,7 @@ def row(spec):
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 2**20
     L = sc.walls.period
     return (f"| {n} | {L:.1f} | {t_table:.1f} | {t_build * 1e3:.1f} | {t_build / cho:.1f} | {t_inv / cho:.1f} | "
-            f"{t_cached / cho:.1f} | {h0 * 1e3:.0f} | {h0 / cho:.1f} | {h1 * 1e3:.0f} ({b1:.1f} builds) | {h1 / cho:.1f} | "
+            f"{t_full / cho:.1f} | {t_cached / cho:.1f} | {h0 * 1e3:.0f} | {h0 / cho:.1f} | {h1 * 1e3:.0f} ({b1:.1f} builds) | {h1 / cho:.1f} | "
             f"{cho * 1e3:.2f} | {peak:.1f} |")
 
 

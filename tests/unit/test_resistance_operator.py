@@ -100,7 +100,13 @@ def test_near_field_equals_the_dense_corrections():
     dense = lubrication_correction(x, model.radii, d, lub.cutoff, model.period)
     wall_correction(x, model.radii, 8.0, lub.wall_cutoff, d, M, out=dense)
     assert np.abs(dense).max() > 1.0  # close pairs and a sphere near a wall: not empty
-    assert np.abs(near.csr().toarray() - dense).max() <= 1e-14 * np.abs(dense).max()
+    assert np.abs(near.dense() - dense).max() <= 1e-14 * np.abs(dense).max()
+    # the block kernels against numpy on the dense matrix: products and a principal block
+    v = np.random.default_rng(3).normal(size=d.size)
+    assert np.abs(near.matvec(v) - dense @ v).max() <= 1e-13 * np.abs(dense @ v).max()
+    Q = np.nonzero(~model._known_velocities())[0]
+    sub = near.add_principal(np.zeros((len(Q), len(Q))), Q)
+    assert np.abs(sub - dense[np.ix_(Q, Q)]).max() <= 1e-14 * np.abs(dense).max()
 
 
 def dense_reference(model, x, V, P, known_V):

@@ -22,6 +22,7 @@ Two guards keep a large problem from crashing the process:
 
 from __future__ import annotations
 
+import contextlib
 import ctypes
 import os
 import sys
@@ -34,7 +35,8 @@ from ..errors import SceneError, SolverError
 
 __all__ = ["RESIDUAL_TOL", "SAFE_DENSE_N", "TILE", "spd_inverse", "partitioned_solve", "PartitionedSolver",
            "DenseOperator", "cholesky_upper", "tiled_for",
-           "check_memory", "available_memory", "retain_freed_memory"]
+           "check_memory", "available_memory", "retain_freed_memory",
+           "blas_threads", "SMALL_BLAS_N"]
 
 #: Relative residual above which a solve is rejected.
 RESIDUAL_TOL = 1e-8
@@ -107,6 +109,29 @@ def available_memory() -> int | None:
         return int(os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE"))
     except (ValueError, OSError, AttributeError):
         return None
+
+
+#: Dense problems below this many unknowns run their BLAS calls on one thread (`blas_threads`).
+SMALL_BLAS_N = 1000
+_BLAS = None
+
+
+def blas_threads(n: int):
+    """A context in which the BLAS runs on one thread when a problem has fewer than
+    `SMALL_BLAS_N` unknowns (otherwise it changes nothing).
+
+    Why: the calls of a small problem are short, and a second BLAS thread only competes with
+    numba's threads and with the Python around them (measured 2026-12-18 on this 2-core machine:
+    the classic 49-sphere cell ran 21 % faster with one BLAS thread, its far-field inverse 3
+    times faster; at 1,200 unknowns the two are even, above that the threads win)."""
+    global _BLAS
+    if int(n) >= SMALL_BLAS_N:
+        return contextlib.nullcontext()
+    if _BLAS is None:
+        from threadpoolctl import ThreadpoolController
+
+        _BLAS = ThreadpoolController().select(user_api="blas")
+    return _BLAS.limit(limits=1)
 
 
 _RETAINED = None

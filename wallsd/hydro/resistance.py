@@ -21,8 +21,8 @@ from __future__ import annotations
 
 import numpy as np
 import scipy.linalg as sla
-import scipy.sparse as sp
 
+from .._kernels.blocks import block_matvec, block_scatter
 from ..errors import SolverError
 from .linalg import TILE, cholesky_upper, matmul, spd_inverse, tiled_for
 
@@ -108,7 +108,7 @@ class SchurInverse:
 class NearField:
     """The sparse near field ``N`` of one configuration: blocks of m x m between spheres (the
     sphere-major layout of a `wallsd.dofs.DofMap`), collected from pair and single-sphere
-    corrections and summed where they coincide.
+    corrections; blocks at the same place add.
 
     Parameters
     ----------
@@ -117,53 +117,56 @@ class NearField:
 
     def __init__(self, n_spheres: int, m: int):
         self.n_spheres, self.m = int(n_spheres), int(m)
-        self._rows, self._cols, self._vals = [], [], []
-        self._csr = None
+        self._parts = []
+        self._blocks = None
 
     @property
     def size(self) -> int:
         return self.n_spheres * self.m
 
     def _add(self, bi, bj, blocks):
-        m = self.m
-        r = np.arange(m)
-        self._rows.append((bi[:, None, None] * m + r[None, :, None]).repeat(m, axis=2).ravel())
-        self._cols.append((bj[:, None, None] * m + r[None, None, :]).repeat(m, axis=1).ravel())
-        self._vals.append(np.ascontiguousarray(blocks, dtype=float).ravel())
-        self._csr = None
+        self._parts.append((np.asarray(bi, np.int64), np.asarray(bj, np.int64),
+                            np.ascontiguousarray(blocks, dtype=float)))
+        self._blocks = None
 
     def add_pairs(self, i: np.ndarray, j: np.ndarray, D: np.ndarray) -> None:
         """Pair blocks D (P, 2m, 2m) of spheres i then j (``[[ii, ij], [ji, jj]]``)."""
         if len(i) == 0:
             return
-        i, j, m = np.asarray(i, np.int64), np.asarray(j, np.int64), self.m
+        m = self.m
         for a, b, rs, cs in ((i, i, 0, 0), (i, j, 0, m), (j, i, m, 0), (j, j, m, m)):
             self._add(a, b, D[:, rs:rs + m, cs:cs + m])
 
     def add_diagonal(self, k: np.ndarray, B: np.ndarray) -> None:
         """Diagonal blocks B (K, m, m) of spheres k."""
         if len(k):
-            k = np.asarray(k, np.int64)
             self._add(k, k, B)
 
-    def csr(self) -> sp.csr_array:
-        """N as a scipy sparse matrix (n, n), duplicates summed."""
-        if self._csr is None:
-            n = self.size
-            if self._rows:
-                rows, cols, vals = (np.concatenate(v) for v in (self._rows, self._cols, self._vals))
+    def blocks(self):
+        """``(bi, bj, B)``: block rows, block columns (K,) and the blocks (K, m, m)."""
+        if self._blocks is None:
+            if self._parts:
+                self._blocks = tuple(np.concatenate(v) for v in zip(*self._parts))
             else:
-                rows = cols = np.zeros(0, np.int64)
-                vals = np.zeros(0)
-            self._csr = sp.csr_array((vals, (rows, cols)), shape=(n, n))
-            self._csr.sum_duplicates()
-        return self._csr
+                self._blocks = (np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros((0, self.m, self.m)))
+        return self._blocks
 
-    def add_to(self, out: np.ndarray) -> np.ndarray:
-        """Add N into a dense (n, n) array in place and return it."""
-        c = self.csr().tocoo()
-        out[c.row, c.col] += c.data
+    def matvec(self, x: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+        """``N x`` (added into ``out`` when given)."""
+        out = np.zeros(self.size) if out is None else out
+        block_matvec(*self.blocks(), np.ascontiguousarray(x, dtype=float), out)
         return out
+
+    def add_principal(self, A: np.ndarray, Q: np.ndarray) -> np.ndarray:
+        """``A += N[Q, Q]`` in place (A: (len(Q), len(Q))) and return A."""
+        where = np.full(self.size, -1, np.int64)
+        where[np.asarray(Q)] = np.arange(len(Q))
+        block_scatter(*self.blocks(), where, A)
+        return A
+
+    def dense(self) -> np.ndarray:
+        """N as a dense (n, n) array."""
+        return self.add_principal(np.zeros((self.size, self.size)), np.arange(self.size))
 
 
 class ResistanceOperator:
@@ -190,19 +193,18 @@ class ResistanceOperator:
             raise ValueError("ResistanceOperator.principal: the unknown entries must be force-torque entries")
         A = self.inverse.ff.copy() if len(q) == len(self.inverse.f) else self.inverse.ff[np.ix_(q, q)]
         if self.near is not None:
-            c = self.near.csr()[Q][:, Q].tocoo()
-            A[c.row, c.col] += c.data
+            self.near.add_principal(A, Q)
         return A
 
     def matvec(self, x: np.ndarray) -> np.ndarray:
         y = self.inverse.apply(x)
         if self.near is not None:
-            y += self.near.csr() @ x
+            self.near.matvec(x, out=y)
         return y
 
     def dense(self) -> np.ndarray:
         """The dense R (n, n)."""
         R = self.inverse.dense()
         if self.near is not None:
-            self.near.add_to(R)
+            self.near.add_principal(R, np.arange(R.shape[0]))
         return R

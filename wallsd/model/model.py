@@ -32,6 +32,7 @@ Public sign conventions (see docs/physics.md):
 
 from __future__ import annotations
 
+import contextlib
 import time as _time
 from dataclasses import dataclass, field
 
@@ -43,7 +44,7 @@ from ..errors import OverlapError, SceneError, SolverError
 from ..forces import near_pairs, repulsion_forces, wall_repulsion_forces
 from ..geometry import SlitCell, minimum_image
 from ..hydro.lubrication import lubrication_pairs
-from ..hydro.linalg import PartitionedSolver, check_memory, retain_freed_memory
+from ..hydro.linalg import PartitionedSolver, blas_threads, check_memory, retain_freed_memory
 from ..hydro.resistance import NearField, ResistanceOperator, SchurInverse
 from ..hydro.mobility import mobility_matrix
 from ..scene import Scene
@@ -461,6 +462,14 @@ class Model:
         -------
         Solution (sign conventions in this module's docstring)
         """
+        # one BLAS thread for a small problem (`wallsd.hydro.linalg.blas_threads`); the dense wall
+        # route's builds (products with all patch unknowns) stay threaded. The rule depends on
+        # the scene only, so that a resumed run repeats the arithmetic of an uninterrupted one.
+        small = self.walls is None or self.wall_table is not None
+        with blas_threads(self.dofs.size) if small else contextlib.nullcontext():
+            return self._solve(positions, driving)
+
+    def _solve(self, positions, driving) -> Solution:
         x = self.check_positions(self.scene.spheres.positions if positions is None else positions)
         A = self._solver(x)
         if self.cell is None:

@@ -171,9 +171,11 @@ def plane_resistance_scalars(eps: float) -> np.ndarray:
     return _plane_and_far_scalars(eps)[0]
 
 
-def _scale(a: float) -> np.ndarray:
-    """Diagonal D with R(a) = D R(1) D (A ~ a, B and G ~ a^2, C, H, M ~ a^3)."""
-    return np.r_[np.full(3, np.sqrt(a)), np.full(8, a**1.5)]
+def _scale(a) -> np.ndarray:
+    """Diagonal D with R(a) = D R(1) D (A ~ a, B and G ~ a^2, C, H, M ~ a^3): (11,) for a float,
+    (K, 11) for radii (K,)."""
+    a = np.asarray(a, float)
+    return np.concatenate([np.repeat(np.sqrt(a)[..., None], 3, -1), np.repeat((a**1.5)[..., None], 8, -1)], -1)
 
 
 def _assemble(f: np.ndarray, a, d) -> np.ndarray:
@@ -184,7 +186,7 @@ def _assemble(f: np.ndarray, a, d) -> np.ndarray:
         D = _scale(a)
         R = D[:, None] * R * D[None, :]
         return 0.5 * (R + R.T)
-    D = np.stack([_scale(x) for x in np.asarray(a, float)])
+    D = _scale(a)
     R = D[:, :, None] * R * D[:, None, :]
     return 0.5 * (R + np.swapaxes(R, 1, 2))
 
@@ -196,9 +198,13 @@ def plane_resistance(a: float, eps: float, d) -> np.ndarray:
     return _assemble(plane_resistance_scalars(eps), a, d)
 
 
-def isolated_resistance(a: float) -> np.ndarray:
-    """The isolated-sphere resistance (11, 11): 6 pi a, 8 pi a^3, (20/3) pi a^3 on the diagonal."""
-    return np.diag(np.r_[np.full(3, 6 * np.pi * a), np.full(3, 8 * np.pi * a**3), np.full(5, 20 / 3 * np.pi * a**3)])
+def isolated_resistance(a) -> np.ndarray:
+    """The isolated-sphere resistance (11, 11): 6 pi a, 8 pi a^3, (20/3) pi a^3 on the diagonal;
+    (K, 11, 11) for radii (K,)."""
+    a = np.asarray(a, float)
+    d = np.concatenate([np.repeat((6 * np.pi * a)[..., None], 3, -1), np.repeat((8 * np.pi * a**3)[..., None], 3, -1),
+                        np.repeat((20 / 3 * np.pi * a**3)[..., None], 5, -1)], -1)
+    return d[..., :, None] * np.eye(11)
 
 
 def blend(eps, cutoff: float):
@@ -249,7 +255,7 @@ def wall_blocks(positions, radii, height: float, cutoff: float, dofs: DofMap, M:
     f, ff = _plane_and_far_scalars(eps)
     spheres, inv = np.unique(ii, return_inverse=True)
     S = len(spheres)
-    R0s = np.stack([isolated_resistance(float(r)) for r in a[spheres]])
+    R0s = isolated_resistance(a[spheres])
     R0 = R0s[inv]
     dT = np.empty((len(ii), 11, 11))
     dB = np.empty((len(ii), 11, 11))
