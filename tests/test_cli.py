@@ -170,7 +170,19 @@ def test_report_vtk_render_mesh_validate_and_set(tmp_path, monkeypatch, capsys):
     assert json.loads(json.dumps(back)) == stored
     assert main(["report", "c.h5", "--plots", "plots"]) == 0
     out = capsys.readouterr().out
-    assert "eta_wall" in out and "eta_stresslet" in out
+    assert "eta_wall" in out and "eta_stresslet" in out and "wall_normal_stress" in out and "missing" not in out
+    with h5py.File("c.h5", "r") as f:  # the normal wall force and stress, every frame (issue 17)
+        assert np.all(np.isfinite(f["frames/wall_forces"][...])) and np.all(np.isfinite(f["frames/wall_normal_stress"][...]))
+    # a file written before the wall-normal stress was recorded: NaN normal forces, no series
+    import shutil
+
+    shutil.copy("c.h5", "old.h5")
+    with h5py.File("old.h5", "r+") as f:
+        del f["frames/wall_normal_stress"]
+        f["frames/wall_forces"][:, :, 1] = np.nan
+    assert main(["report", "old.h5"]) == 0
+    out = capsys.readouterr().out
+    assert "wall_normal_stress" in out and "missing" in out and "eta_wall" in out
     assert {p.name for p in (tmp_path / "plots").glob("*.png")} == {
         "c_viscosity.png", "c_velocity_profile.png", "c_concentration_profile.png", "c_g_of_r.png"}
     assert main(["vtk", "c.h5", "-q", "--out", "vtk"]) == 0

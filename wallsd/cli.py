@@ -368,14 +368,17 @@ def _cmd_report(args) -> int:
     if not av["present"]:
         print("no rheology in this file (a scene without walls)")
         return 0
-    print(f"{'quantity':<14} {'mean':>12} {'std. error':>12} {'blocks':>7}")
+    print(f"{'quantity':<18} {'mean':>12} {'std. error':>12} {'blocks':>7}")
     for n in av["present"]:
         b = av[n]
         if b is None:
-            print(f"{n:<14} {'n/a':>12}")
+            print(f"{n:<18} {'n/a':>12}")
             continue
         flag = "" if b.converged else "  (not converged: run longer)"
-        print(f"{n:<14} {b.mean:>12.6g} {b.stderr:>12.3g} {b.n_blocks:>7d}{flag}")
+        print(f"{n:<18} {b.mean:>12.6g} {b.stderr:>12.3g} {b.n_blocks:>7d}{flag}")
+    if "wall_normal_stress" not in av["present"] and "eta_wall" in av["present"]:
+        print(f"{'wall_normal_stress':<18} {'missing':>12}  (the file was written before wallsd recorded the "
+              "wall-normal stress)")
     if args.plots:
         _report_plots(args.run, args.plots, args.skip)
     return 0

@@ -133,18 +133,43 @@ def wall_forces_direct(model, solution) -> np.ndarray:
     return np.stack([f[:nb].sum(axis=0), f[nb:].sum(axis=0)])
 
 
+def wall_normal_stress(model, solution) -> float:
+    """The normal stress on the top wall [force/length^2], positive when the suspension pushes the
+    walls apart: the force the fluid and the spheres exert on the top wall along +y, per slab area
+    L W, beyond the particle-free Couette flow, with the pressure of the fluid far along z as the
+    reference (what a normal-force transducer behind the plate reads, less the ambient pressure).
+
+    It is the hydrodynamic part (minus the top wall's force on the fluid, by the reciprocal
+    theorem with the squeeze flow: `wallsd.model.reciprocal`) plus the direct repulsion of the
+    spheres on the top wall (``[interparticle] walls``: the reaction to the wall's push on them).
+    The bottom wall carries the same plus the spheres' net y force (zero for force-free spheres in
+    a steady cell). For a monolayer between walls it relates to the particle stress through the
+    slab's balance along z (the slab meets pure fluid at the reservoir pressure):
+    ``sigma_wall ~ Pi_zz - Pi_yy = -N2`` in the mean, with the wall weighting each sphere's
+    stresslet by 6 eta (1 - eta) (eta = y/H) where the volume average weights all heights alike
+    (docs/rheology.md)."""
+    m = _walled(model, "wall_normal_stress")
+    f = -float(solution.wall_forces[1, 1])
+    ip = m.scene.interparticle
+    if ip is not None and ip.walls:
+        _, _, ft = wall_repulsion_forces(solution.positions, m.radii, float(m.cell.height), ip.F0, ip.tau)
+        f -= float(np.sum(ft))  # the top wall pushes the spheres down (ft < 0); they push it up
+    return f / (float(m.cell.period) * m.slab)
+
+
 def observables(model, solution) -> dict:
     """Per-configuration rheology of a Couette cell: ``shear_rate``, ``eta_wall``,
     ``eta_stresslet``, ``N1``, ``N2`` (particle normal stress differences, [force/length^2]),
-    ``sigma_xy`` (top-wall shear stress [force/length^2]) and the top-wall excess force ``dF_top``
-    (3,). Viscosities are NaN at zero shear rate. ``model``: the `Model` that gave ``solution``
+    ``sigma_xy`` (top-wall shear stress [force/length^2]), ``wall_normal_stress``
+    (`wall_normal_stress`) and the top-wall excess force ``dF_top`` (3,). Viscosities are NaN at zero shear rate. ``model``: the `Model` that gave ``solution``
     (or its Scene)."""
     m = _walled(model, "observables")
     g = shear_rate(m, solution)
     L, W = float(m.cell.period), m.slab
     dF = solution.wall_forces[1]
     sigma = g + dF[0] / (L * W)
-    out = {"shear_rate": g, "sigma_xy": sigma, "dF_top": np.array(dF)}
+    out = {"shear_rate": g, "sigma_xy": sigma, "dF_top": np.array(dF),
+           "wall_normal_stress": wall_normal_stress(m, solution)}
     with np.errstate(divide="ignore", invalid="ignore"):
         out["eta_wall"] = sigma / g if g != 0 else np.nan
         if solution.stresslets is not None:

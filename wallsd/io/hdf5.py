@@ -15,10 +15,13 @@ Layout::
     /frames/wall_patch_forces (T, P, 3) [force]  patch deviation forces, bottom then top
                           ([run] wall_tractions = true only)
     /frames/stresslets    (T, N, 3, 3)  [force length]   (FTS level only)
-    /frames/wall_forces   (T, 2, 3)     [force]  excess per period, bottom/top (walls only)
+    /frames/wall_forces   (T, 2, 3)     [force]  excess per period, bottom/top (walls only), by
+                          the reciprocal theorem (normal component: the squeeze flow)
     /frames/wall_velocities (T, 2, 3)   [velocity] bottom/top (walls only)
-    /frames/shear_rate, sigma_xy, eta_wall, eta_stresslet, N1, N2  (T,)  rheology per frame
-                          (walls only; `wallsd.rheology`; the last three at FTS level)
+    /frames/shear_rate, sigma_xy, eta_wall, wall_normal_stress, eta_stresslet, N1, N2  (T,)
+                          rheology per frame (walls only; `wallsd.rheology`; the last three at
+                          FTS level; wall_normal_stress since 2026-12-18: files written before
+                          lack it, and their wall_forces[..., 1] are NaN)
     /checkpoint           dataset state (3 + 6N,): time, step, dt (next adaptive step, NaN for
                           Euler), positions (N, 3), far_ref (N, 3; NaN without multiple time
                           stepping), rewritten with every flush in one write, after the frames --
@@ -47,7 +50,9 @@ from ..errors import SceneError
 
 #: Per-frame rheology written between walls (`wallsd.analysis.rheology.observables`); the last three
 #: need stresslets (FTS level).
-OBSERVABLES = ("shear_rate", "sigma_xy", "eta_wall", "eta_stresslet", "N1", "N2")
+#: Per-frame rheology between walls; the last three need stresslets (FTS level).
+OBSERVABLES = ("shear_rate", "sigma_xy", "eta_wall", "wall_normal_stress", "eta_stresslet", "N1", "N2")
+STRESSLET_OBSERVABLES = ("eta_stresslet", "N1", "N2")
 
 
 def _plain(v):
@@ -182,7 +187,7 @@ class H5Writer:
         if scene.walls is not None:
             for name in ("wall_forces", "wall_velocities"):
                 g.create_dataset(name, (0, 2, 3), maxshape=(None, 2, 3), dtype="f8", chunks=(64, 2, 3))
-            for name in OBSERVABLES if self.has_s else OBSERVABLES[:3]:
+            for name in OBSERVABLES if self.has_s else [o for o in OBSERVABLES if o not in STRESSLET_OBSERVABLES]:
                 g.create_dataset(name, (0,), maxshape=(None,), dtype="f8", chunks=(256,))
         c = self.f.create_group("checkpoint")
         x0 = np.asarray(scene.spheres.positions, float)

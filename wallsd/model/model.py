@@ -53,6 +53,7 @@ from ..walls.slit import SlitWalls, patch_forces, wall_corrected_mobility
 from ..walls.table import TABLE_ADVICE, TabulatedWalls, tabulated_mobility
 from .build import MAX_PATCHES, build_walls
 from .plan import Plan, make_plan
+from .reciprocal import wall_forces_reciprocal
 
 __all__ = ["Model", "Solution", "Driving", "FarFieldCache", "Timings", "build_walls", "MAX_PATCHES",
            "wall_forces_reciprocal"]
@@ -182,34 +183,6 @@ class FarFieldCache:
         if self._Minv is None:
             self._Minv = invert(self._M)
         return self._Minv
-
-
-def wall_forces_reciprocal(height: float, positions, F, L, S) -> np.ndarray:
-    """Excess force per period that the spheres add to each wall, (2, 3) [bottom, top], by the
-    reciprocal theorem with the particle-free Couette flows as auxiliary fields:
-
-        top:    sum_a [ -(y_a/H) F_a,c - L_a . (e_y x e_c)/(2H) + S_a[c, y]/H ]
-        bottom: sum_a [ -(1 - y_a/H) F_a,c + L_a . (e_y x e_c)/(2H) - S_a[c, y]/H ]
-
-    for c = x, z (F, L exerted on the fluid, S Batchelor's stresslet; the force is the one each
-    wall exerts on the fluid, i.e. the force needed to move it). For force- and torque-free
-    spheres the top force is sum S_xy / H. The test fields are linear in y, so this holds for held
-    spheres (fixed, with prescribed motion) as well; top + bottom = -sum F. The wall-normal
-    component is not defined this way (the walls do not move normally) and is NaN.
-    """
-    H = float(height)
-    y = np.asarray(positions)[:, 1]
-    out = np.full((2, 3), np.nan)
-    ey = np.array([0.0, 1.0, 0.0])
-    for c in (0, 2):
-        ec = np.zeros(3)
-        ec[c] = 1.0
-        lev = np.cross(ey, ec)
-        tors = (L @ lev) / (2 * H)
-        sxy = (S[:, c, 1] / H) if S is not None else 0.0
-        out[1, c] = np.sum(-(y / H) * F[:, c] - tors + sxy)
-        out[0, c] = np.sum(-(1 - y / H) * F[:, c] + tors - sxy)
-    return out
 
 
 class Model:
@@ -481,7 +454,7 @@ class Model:
 
         def at(Ut):
             U, Om, S, F, L, diag = self._core(x, A, self.ambient(x, Ut, Ub))
-            return [U, Om, S, F, L, wall_forces_reciprocal(H, x, F, L, S)], diag
+            return [U, Om, S, F, L, wall_forces_reciprocal(H, x, F, L, S, self.radii)], diag
 
         if not drv.set_force:
             Ut = np.array(drv.top_velocity, float)

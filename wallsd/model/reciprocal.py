@@ -1,0 +1,100 @@
+"""The forces the spheres add to each wall, by the reciprocal theorem (Lorentz; e.g. Kim & Karrila,
+Microhydrodynamics, 1991, ch. 5): exact at the level of the spheres' force, torque and stresslet,
+and independent of how the walls are discretised (patch size, near-region width, images).
+
+For a disturbance flow (u, sigma) that vanishes on the walls and decays along |z| between them,
+and a particle-free auxiliary Stokes flow (u', sigma') in which the top wall y = H moves with
+unit velocity e_c and the bottom wall y = 0 is at rest,
+
+    (force the top wall exerts on the fluid)_c = sum_a [ -F_a . <u'>_a - L_a . <w'>_a + S_a : <E'>_a ]
+
+with F, L the force and torque each sphere exerts on the fluid, S Batchelor's stresslet, and
+<u'> the surface average (= u' + a^2/6 lap u'), <w'>, <E'> the volume averages (+ a^2/10 lap) of
+the auxiliary velocity, vorticity and strain at the sphere (Faxen; exact here, the fields are
+polynomials of degree <= 3). The rigid-body part of the sphere velocities does no work against
+sigma', and the ambient Couette strain's volume term cancels against the single-layer form of S.
+
+* Tangential (c = x, z): u' = (y/H) e_c, the Couette flow (linear: no Faxen terms).
+* Normal (c = y): the squeeze flow between plates approaching each other (exact Stokes flow,
+  independent of x): with eta = y/H and g = 3 eta^2 - 2 eta^3,
+
+      u'_y = g(eta),   u'_z = -z g'(eta)/H,   p' = 6 mu z^2/H^3 + mu (6 y/H^2 - 6 y^2/H^3).
+
+  Its velocity grows like |z| and its pressure like z^2, but the disturbance of spheres between
+  two walls decays exponentially along z (no net flux in the x-averaged channel problem), so the
+  surface terms far along z vanish; with a net z force per period the disturbance pressure far
+  along +z and -z differs, and the value is the one of the symmetric gauge p(+inf) + p(-inf) = 0.
+  The pressure reference is the fluid far along z (the reservoir around the slab).
+
+The bottom wall's force follows from the balance top + bottom = -sum_a F_a (the spheres'
+forces are carried by the walls alone). The patch model itself fixes each wall's normal traction
+only up to a uniform pressure on both walls (a pressure pushes on an incompressible fluid without
+moving it), which is why the direct patch sum does not give the split (docs/rheology.md).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["wall_forces_reciprocal", "squeeze_moments"]
+
+
+def squeeze_moments(height: float, positions, radii):
+    """The squeeze-flow auxiliary field's averages at each sphere (top wall moving up with unit
+    speed): ``(u (N, 3), w (N, 3), E (N, 3, 3))``, the surface-averaged velocity and the
+    volume-averaged vorticity and strain (module docstring)."""
+    H = float(height)
+    x = np.asarray(positions, float)
+    a = np.asarray(radii, float)
+    e, z = x[:, 1] / H, x[:, 2]
+    g = 3 * e**2 - 2 * e**3
+    g1 = 6 * e - 6 * e**2  # dg/d(eta)
+    g2 = 6 - 12 * e
+    n = len(a)
+    u = np.zeros((n, 3))
+    u[:, 1] = g + a**2 / 6 * g2 / H**2  # lap u'_y = g''/H^2
+    u[:, 2] = -z * g1 / H + a**2 / 6 * 12 * z / H**3  # lap u'_z = -z g'''/H^3, g''' = -12
+    w = np.zeros((n, 3))
+    w[:, 0] = -z * g2 / (2 * H**2)  # (d_y u_z - d_z u_y)/2; harmonic
+    E = np.zeros((n, 3, 3))
+    E[:, 1, 1] = g1 / H - a**2 / 10 * 12 / H**3  # lap E'_yy = g'''/H^3
+    E[:, 2, 2] = -E[:, 1, 1]
+    E[:, 1, 2] = E[:, 2, 1] = -z * g2 / (2 * H**2)  # lap E'_yz = 0
+    return u, w, E
+
+
+def wall_forces_reciprocal(height: float, positions, F, L, S, radii=None) -> np.ndarray:
+    """Excess force per period that the spheres add to each wall, (2, 3) [bottom, top]: the force
+    each wall exerts on the fluid (the force needed to hold or move it), by the reciprocal theorem
+    (module docstring). Tangential components:
+
+        top:    sum_a [ -(y_a/H) F_a,c - L_a . (e_y x e_c)/(2H) + S_a[c, y]/H ]
+
+    and the normal component from the squeeze flow (`squeeze_moments`); ``radii`` (N,) [length]
+    enter its Faxen terms (None: unit spheres). Bottom = -sum F - top. For force- and
+    torque-free spheres the top shear force is sum S_xy / H. The test fields are polynomials, so
+    this holds for held spheres (fixed, with prescribed motion) as well. Without stresslets (FT
+    level, ``S`` None) the S terms are absent: exact at that level.
+    """
+    H = float(height)
+    x = np.asarray(positions, float)
+    F = np.asarray(F, float)
+    L = np.asarray(L, float)
+    y = x[:, 1]
+    out = np.empty((2, 3))
+    ey = np.array([0.0, 1.0, 0.0])
+    for c in (0, 2):
+        ec = np.zeros(3)
+        ec[c] = 1.0
+        lev = np.cross(ey, ec)
+        tors = (L @ lev) / (2 * H)
+        sxy = (S[:, c, 1] / H) if S is not None else 0.0
+        out[1, c] = np.sum(-(y / H) * F[:, c] - tors + sxy)
+    a = np.ones(len(x)) if radii is None else np.asarray(radii, float)
+    u, w, E = squeeze_moments(H, x, a)
+    top = -np.einsum("ij,ij->", F, u) - np.einsum("ij,ij->", L, w)
+    if S is not None:
+        top += np.einsum("ijk,ijk->", np.asarray(S, float), E)
+    out[1, 1] = top
+    out[0] = -F.sum(axis=0) - out[1]
+    return out
