@@ -111,3 +111,20 @@ def test_monolayer_reduction_gives_the_same_normal_force():
     full = push(3.0, 12.0, F=(0.2, 1.0, 0.0), top=(1.0, 0.0, 0.0), symmetry="none")
     red = push(3.0, 12.0, F=(0.2, 1.0, 0.0), top=(1.0, 0.0, 0.0), symmetry="monolayer")
     assert np.allclose(red.wall_forces, full.wall_forces, atol=1e-10)
+
+
+def test_direct_patch_sum_agrees_with_the_reciprocal_normal_force():
+    """The direct sum of the patch forces (momentum balance, an independent route through the
+    patch tractions) against the reciprocal value, each wall. Measured 2026-12-18 (H = 20, L = 40,
+    y = H/4, edge 1): 3.5e-4 / 1.3e-4 / 2.2e-4 of the force for half_width 20 / 40 / 80 (before
+    the exact image sums: 0.193 / 0.277 / 0.449 against 0.156); the classic cell's start:
+    1.5e-5 at edge 1, 9.1e-6 at edge 0.5 (benchmarks/wall_normal.py)."""
+    from wallsd.analysis.rheology import wall_forces_direct
+
+    sc = wallsd.Scene.from_dict({"spheres": {"positions": [[7.0, 3.0, 0.0]], "radius": 1.0, "forces": [[0.2, 1.0, 0.0]]},
+                                 "walls": {"height": 12.0, "period": 24.0, "top_velocity": [1.0, 0.0, 0.0],
+                                           "patch_size": 1.0, "patch_growth": 1.4}})
+    sol = wallsd.solve(sc)
+    d = wall_forces_direct(sc, sol)
+    assert np.abs(d[:, 1] - sol.wall_forces[:, 1]).max() < 5e-4  # measured 1.3e-4
+    assert np.allclose(d.sum(axis=0), sol.wall_forces.sum(axis=0), atol=1e-8)

@@ -127,7 +127,9 @@ def test_vtk_walls(runs, tmp_path):
         assert part[1]["name"] == "wall_bottom" and part[2]["name"] == "wall_top"
         m, g = _check_sphere_file(part[0]["file"], h, t)
         np.testing.assert_array_equal(m.field_data["wall_velocities"], h["wall_velocities"][t].ravel())
-        np.testing.assert_array_equal(m.field_data["wall_forces"], h["wall_forces"][t].ravel())  # NaN == NaN here
+        np.testing.assert_array_equal(m.field_data["wall_forces"], h["wall_forces"][t].ravel())
+        assert np.all(np.isfinite(m.field_data["wall_forces"]))  # the normal components too (issue 17)
+        np.testing.assert_array_equal(m.field_data["wall_normal_stress"], [h["wall_normal_stress"][t]])
         np.testing.assert_array_equal(np.asarray(g.field_data["wall_forces"]), h["wall_forces"][t].ravel())
     # walls written once (the velocities are set), listed at every time
     assert len({str(e["file"]) for e in entries if e["part"] == 1}) == 1

@@ -121,11 +121,13 @@ def wall_patch_forces(model, solution) -> np.ndarray:
 
 def wall_forces_direct(model, solution) -> np.ndarray:
     """Excess force per period on [bottom, top] wall (2, 3) [force] as the *direct* sum of the
-    patch deviation forces (the momentum-balance route; exerted by each wall on the fluid). It is
-    the only route to the wall-normal component (the reciprocal theorem needs a normal wall motion
-    the slit does not have). Accuracy (tests/physics/test_walls_driving.py): the force-induced
-    parts agree with the reciprocal theorem to 1 %, the shear-induced part to 5 % (the far, coarse
-    patches); the sum over both walls balances the spheres' net force exactly. Costs one
+    patch deviation forces (the momentum-balance route; exerted by each wall on the fluid): an
+    independent check of ``solution.wall_forces`` (the reciprocal theorem, normal component
+    included). Accuracy: the normal components agree with the reciprocal ones to about 1e-4 of
+    the force for a lone sphere and 1.5e-5 in the classic cell (tests/physics/
+    test_wall_normal_force.py, benchmarks/wall_normal.py); the tangential ones to 1 % for forced
+    spheres and 5 % for the shear-induced part (tests/physics/test_walls_driving.py: the far,
+    coarse patches); the sum over both walls balances the spheres' net force exactly. Costs one
     sphere-patch coupling and a solve with the full (not mirror-halved) patch system."""
     m = _walled(model, "wall_forces_direct")
     f = m.wall_patch_forces(solution)

@@ -22,7 +22,8 @@ Sphere files (written with pyvista), point data per sphere:
 and field data (one value per frame, every array 1-component): ``time`` (1,), ``step`` (1,) and,
 between walls, ``wall_velocities`` (6,) and ``wall_forces`` (6,) = bottom (x, y, z) then top
 (x, y, z) (flattened because VTK's readers cannot parse the range metadata its writers put on
-multi-component arrays containing NaN, and the wall-normal force is NaN until it is computed).
+multi-component arrays containing NaN, and run files written before 2026-12-18 have NaN
+wall-normal forces) and ``wall_normal_stress`` (1,) [force/length^2] where the run file has it.
 
 Wall files (written with meshio, the meshes of `wallsd.model.build.build_walls`) carry cell data
 ``wall_velocity`` (P, 3) [velocity] (uniform over a wall), ``patch_area`` (P,) [length^2],
@@ -177,6 +178,8 @@ def _sphere_grid(run: RunFrames, t: int, cluster):
         fd["wall_velocities"] = run.wall_velocities[t].ravel()
     if run.wall_forces is not None:
         fd["wall_forces"] = run.wall_forces[t].ravel()
+    if run.observables and "wall_normal_stress" in run.observables:
+        fd["wall_normal_stress"] = np.array([run.observables["wall_normal_stress"][t]])
     return grid
 
 

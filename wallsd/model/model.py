@@ -75,7 +75,7 @@ class Solution:
         of the factored block), ``factored_size``
     wall_forces : (2, 3) float [force] or None; between walls: the excess force per period that the
         spheres add to the bottom (row 0) and top (row 1) wall (exerted by the wall on the fluid;
-        x and z by the reciprocal theorem, the normal component NaN)
+        all three components by the reciprocal theorem, `wallsd.model.reciprocal`)
     wall_velocities : (2, 3) float [velocity] or None; bottom, top
     couette_shear_stress : (3,) float [force/length^2] or None; mu (U_top - U_bottom)/H, the
         particle-free shear stress the top wall exerts on the fluid
