@@ -20,7 +20,6 @@ import time
 from dataclasses import replace
 
 import wallsd  # noqa: F401
-import numpy as np
 
 from wallsd.analysis.rheology import observables, wall_forces_direct
 from wallsd.experiments.couette import default_scene

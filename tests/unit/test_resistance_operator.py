@@ -28,7 +28,7 @@ from wallsd.errors import SolverError
 from wallsd.hydro.linalg import PartitionedSolver
 from wallsd.hydro.lubrication import lubrication_correction, lubrication_pairs
 from wallsd.hydro.mobility import mobility_matrix
-from wallsd.hydro.resistance import NearField, ResistanceOperator, SchurInverse
+from wallsd.hydro.resistance import NearField, SchurInverse
 from wallsd.walls.lubrication import wall_blocks, wall_correction
 
 
