@@ -14,7 +14,7 @@ def test_dense_repulsive_run_has_no_overlap_and_no_nan():
     res = shear(sc)
     a = res.arrays()
     assert a["time"][-1] == 10.0
-    for k in ("eta_wall", "eta_stresslet", "N1", "N2", "positions", "velocities"):
+    for k in ("eta_wall", "eta_stresslet", "N1", "N2", "wall_normal_stress", "positions", "velocities"):
         assert np.all(np.isfinite(a[k])), k
     H, L, r = float(sc.walls.height), float(sc.walls.period), sc.spheres.radii
     for x in a["positions"]:

@@ -101,6 +101,7 @@ class ShearResult:
     eta_stresslet: list = field(default_factory=list)
     N1: list = field(default_factory=list)
     N2: list = field(default_factory=list)
+    wall_normal_stress: list = field(default_factory=list)
     wall_velocity: list = field(default_factory=list)
     largest_cluster: list = field(default_factory=list)
     spanning: list = field(default_factory=list)
@@ -111,8 +112,8 @@ class ShearResult:
 
     def arrays(self) -> dict:
         """The records as numpy arrays."""
-        names = ("time", "eta_wall", "eta_stresslet", "N1", "N2", "wall_velocity", "largest_cluster",
-                 "spanning", "positions", "velocities")
+        names = ("time", "eta_wall", "eta_stresslet", "N1", "N2", "wall_normal_stress", "wall_velocity",
+                 "largest_cluster", "spanning", "positions", "velocities")
         return {k: np.asarray(getattr(self, k)) for k in names}
 
     def summary(self, skip: float = 0.0) -> dict:
@@ -120,7 +121,7 @@ class ShearResult:
         a = self.arrays()
         keep = a["time"] >= skip
         out = {}
-        for k in ("eta_wall", "eta_stresslet", "N1", "N2", "wall_velocity"):
+        for k in ("eta_wall", "eta_stresslet", "N1", "N2", "wall_normal_stress", "wall_velocity"):
             v = a[k][keep]
             if len(v) >= 2 and np.all(np.isfinite(v)):
                 b = block_average(v)
@@ -149,6 +150,7 @@ class _Recorder:
         r.eta_stresslet.append(ob.get("eta_stresslet", np.nan))
         r.N1.append(ob.get("N1", np.nan))
         r.N2.append(ob.get("N2", np.nan))
+        r.wall_normal_stress.append(ob["wall_normal_stress"])
         r.wall_velocity.append(float(sol.wall_velocities[1, 0]))
         x, a = state.positions, frame.model.radii
         lab = clusters(x, a, float(cell.period), self.gap)
