@@ -56,7 +56,7 @@ def step_time(sc, refresh, steps, tables):
     model.wall_table = tables  # built once per row
     sim = Simulation(model)
 
-    def velocity(p):
+    def velocity(p, t):
         return model.solve(p).velocities
 
     def one(state):

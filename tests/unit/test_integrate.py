@@ -9,7 +9,7 @@ from wallsd.dynamics.integrate import GAP_FLOOR, State, euler_step
 
 def closing(k):
     """Two unit spheres on the x axis approaching at a relative speed k * gap (lubrication-like)."""
-    def vel(x):
+    def vel(x, t=None):
         gap = np.linalg.norm(x[1] - x[0]) - 2.0
         v = np.zeros_like(x)
         v[0, 0] = 0.5 * k * gap
@@ -53,7 +53,7 @@ def test_rapid_shrink_is_resolved():
 def test_unresolvable_step_names_the_pair():
     x0 = np.array([[0.0, 0, 0], [2.2, 0, 0], [9.0, 0, 0]])
 
-    def crash(x):
+    def crash(x, t=None):
         v = np.zeros_like(x)
         v[0, 0], v[1, 0] = 1e6, -1e6
         return v

@@ -139,7 +139,7 @@ def euler_step(velocity_fn, state: State, radii: np.ndarray, dt: float, U0: np.n
 
     Parameters
     ----------
-    velocity_fn : callable(positions) -> (N, 3) velocities
+    velocity_fn : callable(positions, time) -> (N, 3) velocities
     state : State
     radii : (N,) float
     dt : float [time]
@@ -156,7 +156,7 @@ def euler_step(velocity_fn, state: State, radii: np.ndarray, dt: float, U0: np.n
     new_state : State, with time advanced by dt (in 2^k sub-steps if the policy needed them)
     velocities : (N, 3), the velocities at the start of the step
     """
-    U0 = velocity_fn(state.positions) if U0 is None else U0
+    U0 = velocity_fn(state.positions, state.time) if U0 is None else U0
     if not np.all(np.isfinite(U0)):
         raise OverlapError(f"non-finite velocity at t = {state.time:.6g}; the configuration is broken")
     x = state.positions
@@ -172,7 +172,7 @@ def euler_step(velocity_fn, state: State, radii: np.ndarray, dt: float, U0: np.n
             if problem is not None:
                 break
             prev = trial
-            trial = trial + h * velocity_fn(cell.wrap(trial) if cell is not None else trial)
+            trial = trial + h * velocity_fn(cell.wrap(trial) if cell is not None else trial, state.time + (_k + 1) * h)
             _prescribed_into_wall(prev, trial, radii, cell, fixed, state.time + (_k + 1) * h, h)
             problem = _step_problem(prev, trial, radii, cell)
         if problem is None:
@@ -204,7 +204,7 @@ def heun_step(velocity_fn, state: State, radii: np.ndarray, dt: float, tol: floa
 
     Parameters
     ----------
-    velocity_fn : callable(positions) -> (N, 3) velocities
+    velocity_fn : callable(positions, time) -> (N, 3) velocities
     state : State
     radii : (N,) float
     dt : float [time], the step to try first
@@ -228,7 +228,7 @@ def heun_step(velocity_fn, state: State, radii: np.ndarray, dt: float, tol: floa
     for k in ("rejected_error", "rejected_overlap", "solves"):
         st.setdefault(k, 0)
     if U0 is None:
-        U0 = velocity_fn(state.positions)
+        U0 = velocity_fn(state.positions, state.time)
         st["solves"] += 1
     if not np.all(np.isfinite(U0)):
         raise OverlapError(f"non-finite velocity at t = {state.time:.6g}; the configuration is broken")
@@ -241,7 +241,7 @@ def heun_step(velocity_fn, state: State, radii: np.ndarray, dt: float, tol: floa
         _prescribed_into_wall(x0, xe, radii, cell, fixed, state.time, h)
         problem = _step_problem(x0, xe, radii, cell)
         if problem is None:
-            U1 = velocity_fn(cell.wrap(xe) if cell is not None else xe)
+            U1 = velocity_fn(cell.wrap(xe) if cell is not None else xe, state.time + h)
             st["solves"] += 1
             if not np.all(np.isfinite(U1)):
                 raise OverlapError(f"non-finite velocity at t = {state.time + h:.6g}; the configuration is broken")
@@ -297,6 +297,8 @@ class Euler:
         h = self.dt if until is None else min(self.dt, until - state.time)
         new, _ = euler_step(velocity_fn, state, self.radii, h, U0=U0, advice=self.advice, cell=self.cell,
                             fixed=self.fixed)
+        if until is not None and h < self.dt:  # landed on ``until``: exactly
+            new = State(new.positions, float(until), new.step, new.dt)
         return new, h
 
 
@@ -320,17 +322,26 @@ class Heun:
         self.stats = stats if stats is not None else {}
 
     def step(self, velocity_fn, state: State, U0, until: float | None = None) -> tuple[State, float]:
-        h = state.dt or self.dt_max
-        if until is not None:
-            h = min(h, until - state.time)
+        """Advance one accepted step from ``state`` (velocities ``U0`` there), not beyond time
+        ``until`` (landing on it exactly). Returns (new state, step taken); the proposed next step
+        travels in ``State.dt``."""
+        h0 = min(state.dt or self.dt_max, self.dt_max)
+        h = h0 if until is None else min(h0, until - state.time)
         new, _, h_done, nxt = heun_step(velocity_fn, state, self.radii, h, self.tolerance, U0=U0,
                                         dt_max=self.dt_max, advice=self.advice, cell=self.cell, stats=self.stats,
                                         fixed=self.fixed)
-        return State(new.positions, new.time, new.step, nxt), h_done
+        t_new = new.time
+        if until is not None and h_done == h < h0:  # cut short to land on ``until``: keep the earlier proposal
+            nxt = max(nxt, h0)
+            t_new = float(until)
+        return State(new.positions, t_new, new.step, nxt), h_done
 
 
-def make_integrator(run, radii, *, cell=None, fixed=None, advice: str = "reduce dt", stats=None):
-    """The integrator a scene's ``[run]`` asks for: `Euler` (``integrator = "euler"``) or `Heun`."""
+def make_integrator(run, radii, *, cell=None, fixed=None, advice: str = "reduce dt", stats=None,
+                    max_dt: float | None = None):
+    """The integrator a scene's ``[run]`` asks for: `Euler` (``integrator = "euler"``) or `Heun`;
+    ``max_dt`` (a wall program's T / steps_per_cycle) caps ``[run] dt``."""
+    dt = run.dt if max_dt is None else min(run.dt, float(max_dt))
     if run.integrator == "euler":
-        return Euler(run.dt, radii, cell=cell, fixed=fixed, advice=advice, stats=stats)
-    return Heun(run.dt, run.tolerance, radii, cell=cell, fixed=fixed, advice=advice, stats=stats)
+        return Euler(dt, radii, cell=cell, fixed=fixed, advice=advice, stats=stats)
+    return Heun(dt, run.tolerance, radii, cell=cell, fixed=fixed, advice=advice, stats=stats)

@@ -98,9 +98,12 @@ class Simulation:
         if model_state:
             self.model.load_state_dict(model_state)
         self.stats = {"solves": 0, "rejected_error": 0, "rejected_overlap": 0}
+        w = self.scene.walls
+        self.program = None if w is None else w.program
         self.integrator = integrator or make_integrator(self.scene.run, self.model.radii, cell=self.model.cell,
                                                         fixed=self.model.fixed, advice=self._advice,
-                                                        stats=self.stats)
+                                                        stats=self.stats,
+                                                        max_dt=None if self.program is None else self.program.max_dt)
 
     @property
     def _advice(self) -> str:
@@ -111,6 +114,14 @@ class Simulation:
         if sc.interparticle is None:
             return "reduce dt, or add the [interparticle] repulsion to keep a minimum gap"
         return "reduce dt (the repulsion range is 1/tau; steps must resolve it)"
+
+    def _until(self, duration):
+        """Where the next step must stop: the run's end, or the wall program's next switch or
+        cycle end if that comes first."""
+        nxt = None if self.program is None else self.program.next_switch(self.state.time)
+        if nxt is None:
+            return duration
+        return nxt if duration is None else min(duration, nxt)
 
     def _done(self, target) -> bool:
         return finished(self.scene.run, self.state.time, self.state.step, target)
@@ -127,8 +138,8 @@ class Simulation:
         target = run.steps if steps is None else self.state.step + steps
         model = self.model
 
-        def velocity(p):
-            return model.solve(p).velocities
+        def velocity(p, t):  # trial points of a step: a switch at its end is not yet in effect
+            return model.solve(p, model.driving_at(t, left=True)).velocities
 
         model.timings.clear()
         builds0 = model.far.builds
@@ -136,10 +147,10 @@ class Simulation:
         short = 0
         try:
             while not self._done(target):
-                sol = model.solve(self.state.positions)
+                sol = model.solve(self.state.positions, model.driving_at(self.state.time))
                 self.stats["solves"] += 1
                 self._frame(sol)
-                new, h_done = self.integrator.step(velocity, self.state, sol.velocities, until=run.duration)
+                new, h_done = self.integrator.step(velocity, self.state, sol.velocities, until=self._until(run.duration))
                 if self.integrator.name == "rk2":
                     short = short + 1 if h_done < run.dt * STALL_FRACTION else 0
                     if short >= STALL_STEPS:
@@ -151,7 +162,7 @@ class Simulation:
                 ms = model.state_dict()
                 for w in self.writers:
                     w.checkpoint(self.state, ms)
-            final = model.solve(self.state.positions)
+            final = model.solve(self.state.positions, model.driving_at(self.state.time))
             self.last_solution = final
             self._frame(final)
         finally:

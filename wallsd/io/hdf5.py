@@ -203,8 +203,9 @@ class H5Writer:
         state, solution = frame.state, frame.solution
         if self.f is None:
             self._open()
-        if state.step % self.every:
-            return
+        prog = self.model.scene.walls.program if self.model.scene.walls is not None else None
+        if state.step % self.every and not (prog is not None and prog.is_cycle_end(state.time)):
+            return  # (a wall program's cycle ends are always written: the stroboscopic frames)
         if self._frames is None:  # dataset handles, looked up once
             self._frames = {name: self.f["frames"][name] for name in self.f["frames"]}
             t = self._frames["time"].shape[0]

@@ -107,7 +107,12 @@ class Driving:
     shear_stress: float | None = None
 
     @classmethod
-    def from_walls(cls, w) -> "Driving":
+    def from_walls(cls, w, t: float = 0.0, *, left: bool = False) -> "Driving":
+        """The driving of the scene's ``[walls]`` at time ``t`` (constant, or its program's; at a
+        switch the value after it, or before it with ``left``)."""
+        if w.program is not None:
+            U, sigma = w.program.at(t, float(w.height), left=left)
+            return cls((0.0, 0.0, 0.0) if U is None else (float(U), 0.0, 0.0), (0.0, 0.0, 0.0), sigma)
         return cls(tuple(map(float, w.top_velocity)), tuple(map(float, w.bottom_velocity)),
                    None if not w.set_force else float(w.shear_stress))
 
@@ -476,6 +481,14 @@ class Model:
             Ut = base + u_star * (unit - base)
         return Solution(U, Om, S, F, L, self.plan, diag, wall_forces=WF, wall_velocities=np.vstack([Ub, Ut]),
                         couette_shear_stress=(Ut - Ub) / H, positions=x)
+
+    def driving_at(self, t: float, *, left: bool = False) -> Driving | None:
+        """The walls' driving at time ``t``: the scene's constant one, or its ``[walls.program]``
+        evaluated at t (at a switch: after it, or before it with ``left``; None without walls)."""
+        if self.cell is None:
+            return None
+        w = self.scene.walls
+        return self.driving if w.program is None else Driving.from_walls(w, t, left=left)
 
     # -- wall diagnostics --------------------------------------------------------------------
     def wall_patch_forces(self, solution: Solution) -> np.ndarray:

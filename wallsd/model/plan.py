@@ -132,7 +132,10 @@ def make_plan(scene: Scene, *, route: str | None = None, walls=None) -> Plan:
             walls = build_walls(w)
         sw = walls
         npatch = sw.n_patches
-        mode = f"set force (shear stress {w.shear_stress:g})" if w.set_force else "set velocity"
+        if w.program is not None:
+            mode = f"program {w.program.kind}"
+        else:
+            mode = f"set force (shear stress {w.shear_stress:g})" if w.set_force else "set velocity"
         if sym == "monolayer" and sw.mirror_map is not None:
             n_unk = len(sw.mirror_pairs[0])
             unk = f"{n_unk} even patch unknowns (mirror pairs)"

@@ -163,8 +163,8 @@ class Scene:
         if self.lubrication is not None:
             d["lubrication"] = asdict(self.lubrication)
         if self.walls is not None:
-            w = {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in
-                 ((f.name, getattr(self.walls, f.name)) for f in fields(Walls) if not f.name.startswith("_"))}
+            w = {k: (v.tolist() if isinstance(v, np.ndarray) else v.to_dict() if hasattr(v, "to_dict") else v)
+                 for k, v in ((f.name, getattr(self.walls, f.name)) for f in fields(Walls) if not f.name.startswith("_"))}
             d["walls"] = {k: v for k, v in w.items() if v is not None}
         d["numerics"] = asdict(self.numerics)
         d["run"] = asdict(self.run)

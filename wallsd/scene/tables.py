@@ -13,6 +13,7 @@ from .._validate import array, check_keys, choice, number
 from ..errors import SceneError
 from ..walls.mesh import PatchMesh
 from .presets import PRESETS
+from .program import WallProgram
 
 #: Relative tolerance used to decide that a coordinate is exactly on the symmetry plane.
 PLANE_TOL = 1e-12
@@ -342,6 +343,9 @@ class Walls:
     bottom_mesh, top_mesh : str or None, patch mesh files (meshio formats, e.g. the .vtu files in
         meshes/) used instead of the generated graded meshes; give both or neither. Relative
         paths are resolved against the scene file's folder (or the working directory)
+    program : WallProgram or None, time-dependent driving of the top wall (``[walls.program]``,
+        `wallsd.scene.program`: start-up, reversal, oscillatory strain or stress, creep and
+        recovery, piecewise); given instead of top_velocity / shear_stress
     far_field : {"dense", "tabulated"}, how the wall correction of the far field is computed per
         configuration: "dense" assembles the sphere-patch couplings and eliminates the patches
         (the reference); "tabulated" (monolayers in generated walls) interpolates a table of the
@@ -362,9 +366,21 @@ class Walls:
     bottom_mesh: str | None = None
     top_mesh: str | None = None
     far_field: str = "dense"
+    program: WallProgram | None = None
 
     def __post_init__(self):
         number(self.height, "[walls] height", positive=True)
+        if self.program is not None:
+            if isinstance(self.program, dict):
+                object.__setattr__(self, "program", WallProgram.from_dict(self.program))
+            elif not isinstance(self.program, WallProgram):
+                raise SceneError(f"[walls.program]: expected a table, got {self.program!r}")
+            given = [k for k in ("top_velocity", "shear_stress") if getattr(self, k) is not None]
+            if self.bottom_velocity is not None and np.any(np.asarray(self.bottom_velocity, float) != 0):
+                given.append("bottom_velocity")
+            if given:
+                raise SceneError(f"[walls]: a [walls.program] drives the top wall, but {', '.join(given)} is given "
+                                 "too; remove it (the program is the driving; the bottom wall stays at rest)")
         choice(self.far_field, ("dense", "tabulated"), "[walls] far_field")
         number(self.period, "[walls] period", positive=True)
         if (self.bottom_mesh is None) != (self.top_mesh is None):
@@ -408,6 +424,9 @@ class Walls:
 
     @property
     def set_force(self) -> bool:
+        """Set force at t = 0 (a constant shear stress, or a program that starts by stress)."""
+        if self.program is not None:
+            return self.program.set_force
         return self.shear_stress is not None
 
     @property
