@@ -188,6 +188,15 @@ def _print_viscosity(path) -> None:
     b = av["eta_wall"]
     if b is None:
         return
+    import json
+
+    import h5py
+
+    with h5py.File(path, "r", locking=False) as f:
+        if json.loads(f.attrs["scene"]).get("walls", {}).get("program"):
+            print("a wall program drives this run: `wallsd report` gives its observables (eta', eta'', "
+                  "stroboscopic displacements, recovered strain)")
+            return
     note = "" if b.converged else " (error bar not converged: run longer)"
     print(f"mean relative viscosity eta_r = {b.mean:.4f} +- {b.stderr:.2g} (wall force, {av['frames_used']} frames, "
           f"t = {av['t_first']:.4g} .. {av['t_last']:.4g}){note}")
@@ -379,9 +388,56 @@ def _cmd_report(args) -> int:
     if "wall_normal_stress" not in av["present"] and "eta_wall" in av["present"]:
         print(f"{'wall_normal_stress':<18} {'missing':>12}  (the file was written before wallsd recorded the "
               "wall-normal stress)")
+    _report_program(args.run, args.skip)
     if args.plots:
         _report_plots(args.run, args.plots, args.skip)
     return 0
+
+
+def _report_program(path, skip: float) -> None:
+    """The wall program's observables (`wallsd.analysis.protocols`), when the run has one."""
+    import json
+
+    import h5py
+
+    import numpy as np
+
+    from .analysis.protocols import first_harmonic, recovered_strain, strain_history, stroboscopic
+
+    with h5py.File(path, "r", locking=False) as f:
+        prog = json.loads(f.attrs["scene"]).get("walls", {}).get("program")
+        if not prog:
+            return
+        from .scene.program import WallProgram
+
+        p = WallProgram.from_dict(prog)
+        g = f["frames"]
+        t = np.array(g["time"])
+        H = float(json.loads(f.attrs["scene"])["walls"]["height"])
+        L = float(json.loads(f.attrs["scene"])["walls"]["period"])
+        U = np.array(g["wall_velocities"][:, 1, 0])
+        sigma = np.array(g["sigma_xy"])
+        x = g["positions"]
+        print(f"wall program: {p.kind}")
+        if p.kind in ("oscillatory_strain", "oscillatory_stress"):
+            ts, _, msd = stroboscopic(t, x[...], p.period, L)
+            if p.kind == "oscillatory_strain":
+                try:
+                    h = first_harmonic(t, sigma, p.amplitude, p.period, skip=skip)
+                    print(f"  first harmonic over {h.cycles} whole cycles from t = {h.t0:.4g}: eta' = {h.eta1:.6g}, "
+                          f"eta'' = {h.eta2:.6g} (trapezoid over the frames)")
+                except ValueError as exc:
+                    print(f"  {exc}")
+            if len(msd):
+                print(f"  stroboscopic mean-square displacement per cycle ({len(msd)} cycles): first {msd[0]:.4g}, "
+                      f"last {msd[-1]:.4g}, mean {msd.mean():.4g} [a^2]")
+        elif p.kind == "creep_recovery":
+            gam = strain_history(t, U, H, p.switches)
+            if t[-1] >= p.duration:
+                on, back = recovered_strain(t, gam, p.duration)
+                print(f"  strain at the end of the creep (t = {p.duration:g}): {on:.6g}; recovered since: {back:.6g}")
+        elif p.kind == "reversal":
+            print(f"  reversal at t = {p.reversal_time:.6g} (strain {p.strain:g})")
 
 
 def _report_plots(run_path, out_dir, skip) -> None:

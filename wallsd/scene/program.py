@@ -140,7 +140,7 @@ class WallProgram:
                 return (s["top_velocity"], None) if "top_velocity" in s else (None, s["shear_stress"])
         return 0.0, None
 
-    def strain(self, t: float) -> float | None:
+    def imposed_strain(self, t: float) -> float | None:
         """The imposed strain gamma(t) of a set-velocity program (None for set force)."""
         t = float(t)
         k = self.kind
@@ -183,6 +183,20 @@ class WallProgram:
             cands = [v for s in self.segments for v in (s["start"], s["end"])]
         later = [c for c in cands if c > t + eps]
         return min(later) if later else None
+
+    @property
+    def switches(self) -> tuple:
+        """The times at which the driving jumps (start, reversal, end of the creep, segment ends)."""
+        k = self.kind
+        if k == "start_up":
+            return (self.start,) if self.start > 0 else ()
+        if k == "reversal":
+            return (self.reversal_time,)
+        if k == "creep_recovery":
+            return (self.duration,)
+        if k == "piecewise":
+            return tuple(sorted({v for s in self.segments for v in (s["start"], s["end"])}))
+        return ()
 
     def is_cycle_end(self, t: float) -> bool:
         """True at t = k T (k >= 0) of an oscillatory program (to round-off)."""

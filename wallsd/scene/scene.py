@@ -166,6 +166,9 @@ class Scene:
             w = {k: (v.tolist() if isinstance(v, np.ndarray) else v.to_dict() if hasattr(v, "to_dict") else v)
                  for k, v in ((f.name, getattr(self.walls, f.name)) for f in fields(Walls) if not f.name.startswith("_"))}
             d["walls"] = {k: v for k, v in w.items() if v is not None}
+            if self.walls.program is not None:  # the program is the driving (the constant keys are refused with it)
+                for k in ("top_velocity", "bottom_velocity", "shear_stress"):
+                    d["walls"].pop(k, None)
         d["numerics"] = asdict(self.numerics)
         d["run"] = asdict(self.run)
         return d
