@@ -70,3 +70,17 @@ def test_every_example_runs_in_full(tmp_path):
     mod = _u.module_from_spec(spec)
     spec.loader.exec_module(mod)
     assert mod.main(["--out", str(tmp_path)]) == 0
+
+
+def test_example_06(tmp_path):
+    g0, msd, se, eta1, eta2 = load("06_oscillatory_shear").main(smoke=True, out_dir=tmp_path)["rows"][0]
+    assert eta1 > 1.0  # spheres raise the dynamic viscosity above the solvent's
+    assert abs(eta2) < 0.05 * eta1  # Stokes flow: the stress follows the rate, little in phase with the strain
+    assert 0 < msd < 1e-2  # the repulsion breaks reversibility only slightly at gamma_0 = 0.5
+    assert (tmp_path / "06_irreversibility.png").is_file()
+
+
+def test_example_07(tmp_path):
+    out = load("07_reversal").main(smoke=True, out_dir=tmp_path)
+    assert np.all(np.isfinite(out["mean"])) and np.all(out["mean"] > 1.0)
+    assert (tmp_path / "07_reversal.png").is_file()

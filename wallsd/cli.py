@@ -440,6 +440,39 @@ def _report_program(path, skip: float) -> None:
             print(f"  reversal at t = {p.reversal_time:.6g} (strain {p.strain:g})")
 
 
+def _program_plots(run, out, stem) -> list:
+    """A wall program's pictures: the Lissajous curve (stress against strain) and the
+    stroboscopic displacement per cycle of an oscillatory program; the viscosity against the strain
+    travelled of a reversal."""
+    import numpy as np
+
+    from .analysis.protocols import strain_history, stroboscopic
+    from .render import plot_trace
+
+    prog = run.scene_dict.get("walls", {}).get("program")
+    if not prog or not run.observables or "sigma_xy" not in run.observables:
+        return []
+    from .scene.program import WallProgram
+
+    p = WallProgram.from_dict(prog)
+    sigma = run.observables["sigma_xy"]
+    H = run.height
+    gam = strain_history(run.time, run.wall_velocities[:, 1, 0], H, p.switches)
+    out_files = []
+    if p.kind in ("oscillatory_strain", "oscillatory_stress"):
+        out_files.append(plot_trace(gam, sigma, out / f"{stem}_lissajous.png", xlabel="strain gamma",
+                                    ylabel="wall shear stress sigma_xy"))
+        _, _, msd = stroboscopic(run.time, run.positions, p.period, run.period)
+        if len(msd):
+            out_files.append(plot_trace(np.arange(1, len(msd) + 1), msd, out / f"{stem}_stroboscopic.png",
+                                        xlabel="cycle", ylabel="stroboscopic MSD [a^2]"))
+    elif p.kind == "reversal":
+        travelled = np.concatenate([[0.0], np.cumsum(np.abs(np.diff(gam)))])
+        out_files.append(plot_trace(travelled, run.observables["eta_wall"], out / f"{stem}_reversal.png",
+                                    xlabel="strain travelled", ylabel="eta_r (wall route)"))
+    return out_files
+
+
 def _report_plots(run_path, out_dir, skip) -> None:
     import numpy as np
 
@@ -470,6 +503,7 @@ def _report_plots(run_path, out_dir, skip) -> None:
         if np.allclose(run.positions[..., 2], 0.0):
             pc = pair_correlation(run.positions[keep], run.radii, H, L, min(L / 2, H) * 0.99, 40)
             written.append(plot_trace(pc.r, pc.g, out / f"{stem}_g_of_r.png", xlabel="r / a", ylabel="g(r)"))
+    written += _program_plots(run, out, stem)
     for w in written:
         print(f"wrote {w}")
 

@@ -194,9 +194,10 @@ def test_a_run_with_a_program_resumes_exactly_and_stores_its_program(tmp_path, m
         (tmp_path / "back.toml").write_text(a.attrs["scene_toml"])
     back = wallsd.load_scene(tmp_path / "back.toml")
     assert back.walls.program == wallsd.load_scene(tmp_path / "s.toml").walls.program
-    assert main(["report", "full.h5"]) == 0
+    assert main(["report", "full.h5", "--plots", "plots"]) == 0
     out = capsys.readouterr().out
     assert "wall program: oscillatory_strain" in out and "eta' =" in out and "stroboscopic" in out
+    assert {"full_lissajous.png", "full_stroboscopic.png"} <= {q.name for q in (tmp_path / "plots").glob("*.png")}
 
 
 def test_piecewise_program_round_trips_through_a_dict():
@@ -210,3 +211,32 @@ def test_piecewise_program_round_trips_through_a_dict():
     assert p.at(1.0, H) == (1.0, None) and p.at(2.5, H) == (0.0, None) and p.at(4.0, H) == (None, 0.1)
     assert p.at(2.0, H, left=True) == (1.0, None) and p.at(2.0, H) == (0.0, None)
     assert p.next_switch(0.0) == 2.0 and p.next_switch(2.0) == 3.0 and p.next_switch(5.0) is None
+
+
+def test_a_program_survives_replace_and_couette_cell_scenes_take_one():
+    from dataclasses import replace
+
+    from wallsd.experiments.couette import couette_cell
+
+    sc = couette_cell(4, 0.2, seed=1, patch_size=2.0, patch_growth=1.6)
+    w = replace(sc.walls, top_velocity=None, program={"kind": "start_up", "rate": 0.05})
+    sc2 = sc.replace(walls=w)
+    assert sc2.walls.program.kind == "start_up" and sc2.replace(name="again").walls.program == sc2.walls.program
+
+
+def test_set_force_at_the_stress_of_an_oscillatory_strain_run_returns_its_wall_velocity():
+    """Every frame of an oscillatory-strain run (three spheres, lubrication): driving the same
+    configuration by the shear stress that frame measured returns the frame's wall velocity."""
+    from wallsd.model.model import Driving
+
+    pos = ((2.0, 3.0, 0.0), (4.3, 3.6, 0.0), (7.9, 6.5, 0.0))
+    rec = run({"kind": "oscillatory_strain", "amplitude": 0.4, "period": 10.0, "steps_per_cycle": 10},
+              positions=pos, radius=1.0, duration=10.0, tol=1.0, lubrication={"cutoff": 2.0})
+    d = {"spheres": {"positions": [list(p) for p in pos], "radius": 1.0},
+         "walls": {"height": H, "period": L, "patch_size": 2.0, "patch_growth": 1.6, "slab": 2.0,
+                   "shear_stress": 0.1}, "lubrication": {"cutoff": 2.0}}
+    model = wallsd.Model(wallsd.Scene.from_dict(d))
+    assert len(rec.t) >= 11
+    for x, s, U in zip(rec.x, rec.sigma, rec.U):
+        sol = model.solve(x, Driving(shear_stress=float(s)))
+        assert sol.wall_velocities[1, 0] == pytest.approx(U, abs=1e-8 * max(1.0, abs(U)))

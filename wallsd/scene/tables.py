@@ -375,9 +375,11 @@ class Walls:
                 object.__setattr__(self, "program", WallProgram.from_dict(self.program))
             elif not isinstance(self.program, WallProgram):
                 raise SceneError(f"[walls.program]: expected a table, got {self.program!r}")
-            given = [k for k in ("top_velocity", "shear_stress") if getattr(self, k) is not None]
-            if self.bottom_velocity is not None and np.any(np.asarray(self.bottom_velocity, float) != 0):
-                given.append("bottom_velocity")
+            given = ["shear_stress"] if self.shear_stress is not None else []
+            for k in ("top_velocity", "bottom_velocity"):  # (a zero velocity, e.g. after replace(), is no driving)
+                v = getattr(self, k)
+                if v is not None and np.any(np.asarray(v, float) != 0):
+                    given.append(k)
             if given:
                 raise SceneError(f"[walls]: a [walls.program] drives the top wall, but {', '.join(given)} is given "
                                  "too; remove it (the program is the driving; the bottom wall stays at rest)")
