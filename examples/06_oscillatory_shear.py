@@ -22,26 +22,7 @@ import wallsd  # noqa: F401  (first, before numpy: it sets OpenBLAS's spin time,
 import numpy as np
 
 from wallsd.analysis.protocols import first_harmonic, stroboscopic
-from wallsd.dynamics.simulation import Simulation
-from wallsd.experiments.couette import couette_cell
-
-
-class _Frames:
-    """Keeps time, positions and the wall shear stress of every frame."""
-
-    def __init__(self):
-        self.t, self.x, self.sigma = [], [], []
-
-    def frame(self, fr):
-        self.t.append(fr.state.time)
-        self.x.append(np.array(fr.state.positions))
-        self.sigma.append(fr.observables["sigma_xy"])
-
-    def checkpoint(self, state, model_state=None):
-        pass
-
-    def close(self):
-        pass
+from wallsd.experiments.couette import couette_cell, shear
 
 
 def one_run(n, phi, gamma0, cycles, seed, *, smoke=False):
@@ -53,11 +34,9 @@ def one_run(n, phi, gamma0, cycles, seed, *, smoke=False):
     prog = {"kind": "oscillatory_strain", "amplitude": gamma0, "period": T, "steps_per_cycle": 40}
     sc = sc.replace(walls=replace(sc.walls, top_velocity=None, program=prog),
                     run=replace(sc.run, duration=cycles * T, steps=10**9))
-    rec = _Frames()
-    Simulation(sc, [rec]).run()
-    L = float(sc.walls.period)
-    ts, xs, msd = stroboscopic(rec.t, rec.x, T, L)
-    h = first_harmonic(rec.t, rec.sigma, gamma0, T)
+    a = shear(sc).arrays()
+    ts, xs, msd = stroboscopic(a["time"], a["positions"], T, float(sc.walls.period))
+    h = first_harmonic(a["time"], a["sigma_xy"], gamma0, T)
     return msd, h
 
 
@@ -82,19 +61,12 @@ def main(smoke: bool = False, out_dir: str | Path = "examples_output") -> dict:
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     try:
-        from wallsd.render.plots import new_figure
+        from wallsd.render import plot_trace
 
         r = np.array(rows)
-        fig = new_figure((5.6, 4.0))
-        ax = fig.add_subplot()
-        ax.errorbar(r[:, 0], r[:, 1], yerr=np.nan_to_num(r[:, 2]), marker="o", capsize=3)
-        ax.set_xscale("log")
-        ax.set_yscale("log")
-        ax.set_xlabel("strain amplitude gamma_0")
-        ax.set_ylabel("stroboscopic MSD per cycle [a^2]")
-        ax.set_title(f"{n} spheres, phi_A = 0.4, F0 = 1, tau = 227")
-        ax.grid(True, alpha=0.3)
-        fig.savefig(out / "06_irreversibility.png", dpi=120, bbox_inches="tight")
+        plot_trace(r[:, 0], r[:, 1], out / "06_irreversibility.png", errors=r[:, 2], logx=True, logy=True,
+                   xlabel="strain amplitude gamma_0", ylabel="stroboscopic MSD per cycle [a^2]",
+                   title=f"{n} spheres, phi_A = 0.4, F0 = 1, tau = 227", figsize=(5.6, 4.0))
     except Exception as exc:
         print(f"(no plot: {exc})")
     return {"rows": rows}

@@ -17,23 +17,7 @@ from pathlib import Path
 import wallsd  # noqa: F401  (first, before numpy: it sets OpenBLAS's spin time, see wallsd/__init__.py)
 import numpy as np
 
-from wallsd.dynamics.simulation import Simulation
-from wallsd.experiments.couette import couette_cell
-
-
-class _Frames:
-    def __init__(self):
-        self.t, self.eta = [], []
-
-    def frame(self, fr):
-        self.t.append(fr.state.time)
-        self.eta.append(fr.observables["eta_wall"])
-
-    def checkpoint(self, state, model_state=None):
-        pass
-
-    def close(self):
-        pass
+from wallsd.experiments.couette import couette_cell, shear
 
 
 def one_run(n, strain, seed, *, smoke=False):
@@ -44,10 +28,9 @@ def one_run(n, strain, seed, *, smoke=False):
     prog = {"kind": "reversal", "rate": 1.0 / H, "strain": strain}
     sc = sc.replace(walls=replace(sc.walls, top_velocity=None, program=prog),
                     run=replace(sc.run, duration=2 * strain * H, steps=10**9))
-    rec = _Frames()
-    Simulation(sc, [rec]).run()
+    a = shear(sc).arrays()
     p = sc.walls.program
-    return np.array([p.imposed_strain(t) for t in rec.t]), np.array(rec.t), np.array(rec.eta), p.reversal_time
+    return np.array([p.imposed_strain(t) for t in a["time"]]), a["time"], a["eta_wall"], p.reversal_time
 
 
 def main(smoke: bool = False, out_dir: str | Path = "examples_output") -> dict:
@@ -75,20 +58,11 @@ def main(smoke: bool = False, out_dir: str | Path = "examples_output") -> dict:
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     try:
-        from wallsd.render.plots import new_figure
+        from wallsd.render import plot_trace
 
-        fig = new_figure((5.6, 4.0))
-        ax = fig.add_subplot()
-        ax.plot(grid, mean, color="C0")
-        if len(c) > 1:
-            ax.fill_between(grid, mean - se, mean + se, color="C0", alpha=0.25, label="+- standard error over seeds")
-            ax.legend()
-        ax.axvline(0.0, color="k", lw=0.8)
-        ax.set_xlabel("strain since the reversal")
-        ax.set_ylabel("eta_r (wall route)")
-        ax.set_title(f"{n} spheres, phi_A = 0.4: flow reversed at strain {strain:g}")
-        ax.grid(True, alpha=0.3)
-        fig.savefig(out / "07_reversal.png", dpi=120, bbox_inches="tight")
+        plot_trace(grid, mean, out / "07_reversal.png", errors=se if len(c) > 1 else None, band=True, vline=0.0,
+                   xlabel="strain since the reversal", ylabel="eta_r (wall route)", figsize=(5.6, 4.0),
+                   title=f"{n} spheres, phi_A = 0.4: flow reversed at strain {strain:g} (band: +- s.e. over seeds)")
     except Exception as exc:
         print(f"(no plot: {exc})")
     return {"grid": grid, "mean": mean, "se": se, "before": before, "just_after": just_after, "late": late}

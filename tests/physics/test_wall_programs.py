@@ -20,26 +20,19 @@ import pytest
 import wallsd
 from wallsd import SceneError
 from wallsd.analysis.protocols import first_harmonic, recovered_strain, strain_history, stroboscopic
-from wallsd.dynamics.simulation import Simulation
+from wallsd.experiments.couette import shear
 
 H = L = 10.0
 
 
-class Recorder:
-    def __init__(self):
-        self.t, self.sigma, self.U, self.x = [], [], [], []
+class Frames:
+    """The per-frame records of a run (`wallsd.experiments.couette.shear`) under short names."""
 
-    def frame(self, fr):
-        self.t.append(fr.state.time)
-        self.sigma.append(fr.observables["sigma_xy"])
-        self.U.append(fr.solution.wall_velocities[1, 0])
-        self.x.append(np.array(fr.state.positions))
-
-    def checkpoint(self, state, model_state=None):
-        pass
-
-    def close(self):
-        pass
+    def __init__(self, arrays):
+        self.t = arrays["time"].tolist()
+        self.sigma = arrays["sigma_xy"]
+        self.U = arrays["wall_velocity"]
+        self.x = arrays["positions"]
 
 
 def run(program, positions=((5.0, 5.0, 0.0),), radius=1e-4, duration=30.0, dt=1.0, tol=1e-3, **extra):
@@ -48,9 +41,7 @@ def run(program, positions=((5.0, 5.0, 0.0),), radius=1e-4, duration=30.0, dt=1.
                    "program": program},
          "run": {"dt": dt, "tolerance": tol, "duration": duration}}
     d.update(extra)
-    rec = Recorder()
-    Simulation(wallsd.Scene.from_dict(d), [rec]).run()
-    return rec
+    return Frames(shear(wallsd.Scene.from_dict(d)).arrays())
 
 
 def test_particle_free_oscillatory_strain_gives_eta1_one_eta2_zero():

@@ -98,6 +98,7 @@ class ShearResult:
     scene: Scene
     time: list = field(default_factory=list)
     eta_wall: list = field(default_factory=list)
+    sigma_xy: list = field(default_factory=list)
     eta_stresslet: list = field(default_factory=list)
     N1: list = field(default_factory=list)
     N2: list = field(default_factory=list)
@@ -112,8 +113,8 @@ class ShearResult:
 
     def arrays(self) -> dict:
         """The records as numpy arrays."""
-        names = ("time", "eta_wall", "eta_stresslet", "N1", "N2", "wall_normal_stress", "wall_velocity",
-                 "largest_cluster", "spanning", "positions", "velocities")
+        names = ("time", "eta_wall", "sigma_xy", "eta_stresslet", "N1", "N2", "wall_normal_stress",
+                 "wall_velocity", "largest_cluster", "spanning", "positions", "velocities")
         return {k: np.asarray(getattr(self, k)) for k in names}
 
     def summary(self, skip: float = 0.0) -> dict:
@@ -147,6 +148,7 @@ class _Recorder:
             return
         r.time.append(state.time)
         r.eta_wall.append(ob["eta_wall"])
+        r.sigma_xy.append(ob["sigma_xy"])
         r.eta_stresslet.append(ob.get("eta_stresslet", np.nan))
         r.N1.append(ob.get("N1", np.nan))
         r.N2.append(ob.get("N2", np.nan))

@@ -42,24 +42,40 @@ def _labels(labels, k: int):
 
 
 def plot_trace(times, values, path, *, labels=None, xlabel: str = "time", ylabel: str = "", title: str | None = None,
-               logy: bool = False, figsize=(6.4, 4.0), dpi: int = 120) -> Path:
-    """Line plot of one or more quantities against time, saved to ``path`` (format from the
-    extension, e.g. .png, .pdf, .svg).
+               logy: bool = False, logx: bool = False, errors=None, band: bool = False, marker: str | None = None,
+               vline: float | None = None, figsize=(6.4, 4.0), dpi: int = 120) -> Path:
+    """Line plot of one or more quantities against time (or any abscissa), saved to ``path``
+    (format from the extension, e.g. .png, .pdf, .svg).
 
     Parameters
     ----------
     times : (T,)
     values : (T,) or (T, k), one curve per column
     labels : None, a string or k strings (legend)
+    errors : None or the same shape as ``values``: error bars (or, with ``band``, a shaded band
+        of +- errors); NaN errors are drawn as none
+    logx, logy : logarithmic axes; marker : matplotlib marker of the points; vline : an abscissa
+        marked by a vertical line
     """
     t = np.asarray(times, float).ravel()
     v = _columns(values, len(t), "values")
+    e = None if errors is None else np.nan_to_num(_columns(errors, len(t), "errors"))
     fig = new_figure(figsize)
     ax = fig.add_subplot()
-    for col, lab in zip(v.T, _labels(labels, v.shape[1])):
-        ax.plot(t, col, label=lab)
+    for k, (col, lab) in enumerate(zip(v.T, _labels(labels, v.shape[1]))):
+        if e is None:
+            ax.plot(t, col, label=lab, marker=marker)
+        elif band:
+            line, = ax.plot(t, col, label=lab, marker=marker)
+            ax.fill_between(t, col - e[:, k], col + e[:, k], color=line.get_color(), alpha=0.25)
+        else:
+            ax.errorbar(t, col, yerr=e[:, k], label=lab, marker=marker or "o", capsize=3)
+    if vline is not None:
+        ax.axvline(float(vline), color="k", lw=0.8)
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
+    if logx:
+        ax.set_xscale("log")
     if logy:
         ax.set_yscale("log")
     if title:
@@ -68,7 +84,7 @@ def plot_trace(times, values, path, *, labels=None, xlabel: str = "time", ylabel
         ax.legend()
     ax.grid(True, alpha=0.3)
     path = Path(path)
-    fig.savefig(path, dpi=dpi)
+    fig.savefig(path, dpi=dpi, bbox_inches="tight")
     return path
 
 
