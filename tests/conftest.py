@@ -42,3 +42,21 @@ def random_spheres(n, rng, *, ratio=1.0, box=None, min_gap=0.05, monolayer=False
 @pytest.fixture
 def rng():
     return np.random.default_rng(12345)
+
+
+def assert_split_run_resumes_exactly(tmp_path, scene_text: str, output: str, first_steps: int = 5):
+    """Write ``scene_text`` to s.toml in ``tmp_path`` (the working directory), run it whole into
+    full.h5, then run it for ``first_steps`` steps into ``output`` and ``--resume`` it: the two
+    files' frame times and positions must be equal bit for bit. Returns the two paths."""
+    import h5py
+
+    from wallsd.cli import main
+
+    (tmp_path / "s.toml").write_text(scene_text)
+    assert main(["run", "s.toml", "-q", "--output", "full.h5"]) == 0
+    assert main(["run", "s.toml", "-q", "--steps", str(first_steps)]) == 0
+    assert main(["run", "s.toml", "-q", "--resume"]) == 0
+    with h5py.File("full.h5") as a, h5py.File(output) as b:
+        assert np.array_equal(a["frames/time"][...], b["frames/time"][...])
+        assert np.array_equal(a["frames/positions"][...], b["frames/positions"][...])
+    return tmp_path / "full.h5", tmp_path / output

@@ -6,6 +6,7 @@ import h5py
 import numpy as np
 import pytest
 
+from tests.conftest import assert_split_run_resumes_exactly
 from wallsd.cli import main
 
 SCENE = """
@@ -141,13 +142,8 @@ def test_resume_with_other_output_spelling(tmp_path, monkeypatch):
 def test_resume_is_exact_with_multiple_time_stepping(tmp_path, monkeypatch, extra):
     # the adaptive step and the far-field reference configuration are part of the checkpoint
     monkeypatch.chdir(tmp_path)
-    (tmp_path / "s.toml").write_text(SCENE + extra)
-    assert main(["run", "s.toml", "-q", "--output", "full.h5"]) == 0
-    assert main(["run", "s.toml", "-q", "--steps", "5"]) == 0
-    assert main(["run", "s.toml", "-q", "--resume"]) == 0
-    with h5py.File("full.h5") as a, h5py.File("pair.h5") as b:
-        assert np.array_equal(a["frames/time"][...], b["frames/time"][...])
-        assert np.array_equal(a["frames/positions"][...], b["frames/positions"][...])
+    _, resumed = assert_split_run_resumes_exactly(tmp_path, SCENE + extra, "pair.h5")
+    with h5py.File(resumed) as b:
         assert "far_ref" in b["checkpoint"]
 
 

@@ -172,14 +172,11 @@ def test_a_run_with_a_program_resumes_exactly_and_stores_its_program(tmp_path, m
 
     from wallsd.cli import main
 
+    from tests.conftest import assert_split_run_resumes_exactly
+
     monkeypatch.chdir(tmp_path)
-    (tmp_path / "s.toml").write_text(PROGRAM_SCENE)
-    assert main(["run", "s.toml", "-q", "--output", "full.h5"]) == 0
-    assert main(["run", "s.toml", "-q", "--steps", "5"]) == 0
-    assert main(["run", "s.toml", "-q", "--resume"]) == 0
-    with h5py.File("full.h5") as a, h5py.File("osc.h5") as b:
-        assert np.array_equal(a["frames/positions"][...], b["frames/positions"][...])
-        assert np.array_equal(a["frames/time"][...], b["frames/time"][...])
+    assert_split_run_resumes_exactly(tmp_path, PROGRAM_SCENE, "osc.h5")
+    with h5py.File("full.h5") as a:
         t = a["frames/time"][...]
         assert 4.0 in t.tolist()  # a cycle end
         (tmp_path / "back.toml").write_text(a.attrs["scene_toml"])
