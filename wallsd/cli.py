@@ -395,49 +395,30 @@ def _cmd_report(args) -> int:
 
 
 def _report_program(path, skip: float) -> None:
-    """The wall program's observables (`wallsd.analysis.protocols`), when the run has one."""
-    import json
+    """The wall program's observables (`wallsd.analysis.protocols.program_summary`), when the run
+    has one."""
+    from .io.runfile import read_run
+    from .analysis.protocols import program_summary
 
-    import h5py
-
-    import numpy as np
-
-    from .analysis.protocols import first_harmonic, recovered_strain, strain_history, stroboscopic
-
-    with h5py.File(path, "r", locking=False) as f:
-        prog = json.loads(f.attrs["scene"]).get("walls", {}).get("program")
-        if not prog:
-            return
-        from .scene.program import WallProgram
-
-        p = WallProgram.from_dict(prog)
-        g = f["frames"]
-        t = np.array(g["time"])
-        H = float(json.loads(f.attrs["scene"])["walls"]["height"])
-        L = float(json.loads(f.attrs["scene"])["walls"]["period"])
-        U = np.array(g["wall_velocities"][:, 1, 0])
-        sigma = np.array(g["sigma_xy"])
-        x = g["positions"]
-        print(f"wall program: {p.kind}")
-        if p.kind in ("oscillatory_strain", "oscillatory_stress"):
-            ts, _, msd = stroboscopic(t, x[...], p.period, L)
-            if p.kind == "oscillatory_strain":
-                try:
-                    h = first_harmonic(t, sigma, p.amplitude, p.period, skip=skip)
-                    print(f"  first harmonic over {h.cycles} whole cycles from t = {h.t0:.4g}: eta' = {h.eta1:.6g}, "
-                          f"eta'' = {h.eta2:.6g} (trapezoid over the frames)")
-                except ValueError as exc:
-                    print(f"  {exc}")
-            if len(msd):
-                print(f"  stroboscopic mean-square displacement per cycle ({len(msd)} cycles): first {msd[0]:.4g}, "
-                      f"last {msd[-1]:.4g}, mean {msd.mean():.4g} [a^2]")
-        elif p.kind == "creep_recovery":
-            gam = strain_history(t, U, H, p.switches)
-            if t[-1] >= p.duration:
-                on, back = recovered_strain(t, gam, p.duration)
-                print(f"  strain at the end of the creep (t = {p.duration:g}): {on:.6g}; recovered since: {back:.6g}")
-        elif p.kind == "reversal":
-            print(f"  reversal at t = {p.reversal_time:.6g} (strain {p.strain:g})")
+    run = read_run(path)
+    prog = run.scene.walls.program if run.scene_dict.get("walls") else None
+    if prog is None or not run.observables or "sigma_xy" not in run.observables:
+        return
+    s = program_summary(prog, run.time, run.positions, run.observables["sigma_xy"], run.wall_velocities[:, 1, 0],
+                        run.height, run.period, skip)
+    print(f"wall program: {prog.kind}; strain at the last frame {s['strain'][-1]:.6g}")
+    if "eta1" in s:
+        print(f"  first harmonic over {s['cycles']} whole cycles from t = {s['t0']:.4g}: eta' = {s['eta1']:.6g}, "
+              f"eta'' = {s['eta2']:.6g} (trapezoid over the frames)")
+    msd = s.get("stroboscopic_msd")
+    if msd is not None and len(msd):
+        print(f"  stroboscopic mean-square displacement per cycle ({len(msd)} cycles): first {msd[0]:.4g}, "
+              f"last {msd[-1]:.4g}, mean {msd.mean():.4g} [a^2]")
+    if "recovered" in s:
+        print(f"  strain at the end of the creep (t = {prog.duration:g}): {s['strain_at_off']:.6g}; recovered "
+              f"since: {s['recovered']:.6g}")
+    if "reversal_time" in s:
+        print(f"  reversal at t = {s['reversal_time']:.6g} (strain {prog.strain:g})")
 
 
 def _program_plots(run, out, stem) -> list:
@@ -446,30 +427,28 @@ def _program_plots(run, out, stem) -> list:
     travelled of a reversal."""
     import numpy as np
 
-    from .analysis.protocols import strain_history, stroboscopic
+    from .analysis.protocols import program_summary
     from .render import plot_trace
 
-    prog = run.scene_dict.get("walls", {}).get("program")
-    if not prog or not run.observables or "sigma_xy" not in run.observables:
+    prog = run.scene.walls.program if run.scene_dict.get("walls") else None
+    if prog is None or not run.observables or "sigma_xy" not in run.observables:
         return []
-    from .scene.program import WallProgram
-
-    p = WallProgram.from_dict(prog)
     sigma = run.observables["sigma_xy"]
-    H = run.height
-    gam = strain_history(run.time, run.wall_velocities[:, 1, 0], H, p.switches)
+    s = program_summary(prog, run.time, run.positions, sigma, run.wall_velocities[:, 1, 0], run.height, run.period)
+    gam = s["strain"]
     out_files = []
-    if p.kind in ("oscillatory_strain", "oscillatory_stress"):
+    if "stroboscopic_msd" in s:
         out_files.append(plot_trace(gam, sigma, out / f"{stem}_lissajous.png", xlabel="strain gamma",
                                     ylabel="wall shear stress sigma_xy"))
-        _, _, msd = stroboscopic(run.time, run.positions, p.period, run.period)
+        msd = s["stroboscopic_msd"]
         if len(msd):
             out_files.append(plot_trace(np.arange(1, len(msd) + 1), msd, out / f"{stem}_stroboscopic.png",
-                                        xlabel="cycle", ylabel="stroboscopic MSD [a^2]"))
-    elif p.kind == "reversal":
+                                        xlabel="cycle", ylabel="stroboscopic MSD [a^2]", marker="o"))
+    elif prog.kind == "reversal":
         travelled = np.concatenate([[0.0], np.cumsum(np.abs(np.diff(gam)))])
         out_files.append(plot_trace(travelled, run.observables["eta_wall"], out / f"{stem}_reversal.png",
-                                    xlabel="strain travelled", ylabel="eta_r (wall route)"))
+                                    xlabel="strain travelled", ylabel="eta_r (wall route)",
+                                    vline=prog.strain))
     return out_files
 
 

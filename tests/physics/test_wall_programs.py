@@ -176,8 +176,11 @@ def test_a_run_with_a_program_resumes_exactly_and_stores_its_program(tmp_path, m
 
     monkeypatch.chdir(tmp_path)
     assert_split_run_resumes_exactly(tmp_path, PROGRAM_SCENE, "osc.h5")
-    with h5py.File("full.h5") as a:
+    with h5py.File("full.h5") as a, h5py.File("osc.h5") as b:
         t = a["frames/time"][...]
+        # the /program group of the resumed file covers the whole run, as the uninterrupted one's
+        assert np.array_equal(a["program/stroboscopic_msd"][...], b["program/stroboscopic_msd"][...])
+        assert a["program/strain"].shape == t.shape and a["program"].attrs["eta1"] == b["program"].attrs["eta1"]
         assert 4.0 in t.tolist()  # a cycle end
         (tmp_path / "back.toml").write_text(a.attrs["scene_toml"])
     back = wallsd.load_scene(tmp_path / "back.toml")
@@ -228,3 +231,18 @@ def test_set_force_at_the_stress_of_an_oscillatory_strain_run_returns_its_wall_v
     for x, s, U in zip(rec.x, rec.sigma, rec.U):
         sol = model.solve(x, Driving(shear_stress=float(s)))
         assert sol.wall_velocities[1, 0] == pytest.approx(U, abs=1e-8 * max(1.0, abs(U)))
+
+
+def test_program_summary_of_a_creep_and_a_reversal():
+    from wallsd.analysis.protocols import program_summary
+    from wallsd.scene.program import WallProgram
+
+    creep = WallProgram.from_dict({"kind": "creep_recovery", "stress": 0.2, "duration": 5.0})
+    rec = run(creep.to_dict(), duration=9.0)
+    s = program_summary(creep, rec.t, rec.x, rec.sigma, rec.U, H, L)
+    assert s["strain_at_off"] == pytest.approx(1.0, rel=1e-10) and abs(s["recovered"]) < 1e-12
+    assert s["strain"][-1] == pytest.approx(1.0, rel=1e-10)
+    rev = WallProgram.from_dict({"kind": "reversal", "rate": 0.1, "strain": 0.5})
+    rec = run(rev.to_dict(), duration=10.0)
+    s = program_summary(rev, rec.t, rec.x, rec.sigma, rec.U, H, L)
+    assert s["reversal_time"] == 5.0 and s["strain"][-1] == pytest.approx(0.0, abs=1e-12)

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["strain_history", "first_harmonic", "Harmonics", "stroboscopic", "recovered_strain"]
+__all__ = ["strain_history", "first_harmonic", "Harmonics", "stroboscopic", "recovered_strain", "program_summary"]
 
 
 def _trapezoid(f, t) -> float:
@@ -109,3 +109,29 @@ def recovered_strain(time, strain, t_off: float) -> tuple[float, float]:
     g = np.asarray(strain, float)
     k = int(np.argmin(np.abs(t - float(t_off))))
     return float(g[k]), float(g[k] - g[-1])
+
+
+def program_summary(program, time, positions, sigma, wall_velocity, height: float, period: float,
+                    skip: float = 0.0) -> dict:
+    """Everything the protocols module derives from a run with a wall program (one place for the
+    run file's ``/program`` group and `wallsd report`): ``strain`` (per frame, `strain_history`)
+    and, by kind, ``cycle_times`` and ``stroboscopic_msd`` (`stroboscopic`) with ``eta1``,
+    ``eta2``, ``cycles``, ``t0`` (`first_harmonic`, oscillatory strain, whole cycles after
+    ``skip``; absent when none is complete), ``strain_at_off`` and ``recovered`` (creep and
+    recovery, once the stress is off), ``reversal_time``."""
+    t = np.asarray(time, float)
+    out = {"kind": program.kind, "strain": strain_history(t, wall_velocity, height, program.switches)}
+    if program.kind in ("oscillatory_strain", "oscillatory_stress"):
+        ts, _, msd = stroboscopic(t, positions, program.period, period)
+        out["cycle_times"], out["stroboscopic_msd"] = ts, msd
+        if program.kind == "oscillatory_strain":
+            try:
+                h = first_harmonic(t, sigma, program.amplitude, program.period, skip=skip)
+                out.update(eta1=h.eta1, eta2=h.eta2, cycles=h.cycles, t0=h.t0)
+            except ValueError:
+                pass
+    elif program.kind == "creep_recovery" and len(t) and t[-1] >= program.duration:
+        out["strain_at_off"], out["recovered"] = recovered_strain(t, out["strain"], program.duration)
+    elif program.kind == "reversal":
+        out["reversal_time"] = program.reversal_time
+    return out

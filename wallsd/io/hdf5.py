@@ -22,6 +22,10 @@ Layout::
                           rheology per frame (walls only; `wallsd.rheology`; the last three at
                           FTS level; wall_normal_stress since 2026-12-18: files written before
                           lack it, and their wall_forces[..., 1] are NaN)
+    /program              with a wall program (`wallsd.scene.program`), written at close:
+                          strain (T,), and by kind cycle_times, stroboscopic_msd (datasets) and
+                          attrs eta1, eta2, cycles, t0, strain_at_off, recovered, reversal_time
+                          (`wallsd.analysis.protocols.program_summary`)
     /checkpoint           dataset state (3 + 6N,): time, step, dt (next adaptive step, NaN for
                           Euler), positions (N, 3), far_ref (N, 3; NaN without multiple time
                           stepping), rewritten with every flush in one write, after the frames --
@@ -276,12 +280,35 @@ class H5Writer:
         self._flushed = _time.monotonic()
 
     def close(self) -> None:
-        """Write what is queued and close the file (once; later calls do nothing)."""
+        """Write what is queued (and, with a wall program, the ``/program`` group) and close the
+        file (once; later calls do nothing)."""
         if self.f is not None and self.f.id.valid:
             try:
                 self._write()
+                self._write_program()
             finally:
                 self.f.close()
+
+    def _write_program(self) -> None:
+        """``/program``: `wallsd.analysis.protocols.program_summary` of all the frames on disk
+        (rewritten by every close, so a resumed run's group covers the whole run)."""
+        w = self.model.scene.walls
+        if w is None or w.program is None or "sigma_xy" not in self.f["frames"]:
+            return
+        from ..analysis.protocols import program_summary
+
+        g = self.f["frames"]
+        s = program_summary(w.program, g["time"][...], g["positions"][...], g["sigma_xy"][...],
+                            g["wall_velocities"][:, 1, 0], float(w.height), float(w.period))
+        if "program" in self.f:
+            del self.f["program"]
+        p = self.f.create_group("program")
+        for k, v in s.items():
+            if isinstance(v, np.ndarray):
+                p.create_dataset(k, data=v)
+            else:
+                p.attrs[k] = v
+        self.f.flush()
 
 
 def _open_run_file(path):
