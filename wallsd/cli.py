@@ -378,8 +378,18 @@ def _cmd_report(args) -> int:
         print("no rheology in this file (a scene without walls)")
         return 0
     print(f"{'quantity':<18} {'mean':>12} {'std. error':>12} {'blocks':>7}")
+    import json
+
+    import h5py
+
+    with h5py.File(args.run, "r", locking=False) as f:
+        prog = (json.loads(f.attrs["scene"]).get("walls") or {}).get("program") or {}
+    signed = prog.get("kind") in ("oscillatory_strain", "oscillatory_stress", "reversal", "piecewise", "creep_recovery")
     for n in av["present"]:
         b = av[n]
+        if signed and n in ("eta_wall", "eta_stresslet"):  # sigma / rate: singular where the program's rate is 0
+            print(f"{n:<18} {'n/a':>12}  (the wall program's rate passes through 0: see eta' and eta'' below)")
+            continue
         if b is None:
             print(f"{n:<18} {'n/a':>12}")
             continue

@@ -188,6 +188,7 @@ def test_a_run_with_a_program_resumes_exactly_and_stores_its_program(tmp_path, m
     assert main(["report", "full.h5", "--plots", "plots"]) == 0
     out = capsys.readouterr().out
     assert "wall program: oscillatory_strain" in out and "eta' =" in out and "stroboscopic" in out
+    assert "the wall program's rate passes through 0" in out  # no mean of sigma / rate
     assert {"full_lissajous.png", "full_stroboscopic.png"} <= {q.name for q in (tmp_path / "plots").glob("*.png")}
 
 
