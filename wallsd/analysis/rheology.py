@@ -44,6 +44,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..forces import repulsion_pairs, wall_repulsion_forces
+from .plug import plug_observables
 
 _EPS = np.zeros((3, 3, 3))
 _EPS[0, 1, 2] = _EPS[1, 2, 0] = _EPS[2, 0, 1] = 1.0
@@ -163,7 +164,8 @@ def observables(model, solution) -> dict:
     """Per-configuration rheology of a Couette cell: ``shear_rate``, ``eta_wall``,
     ``eta_stresslet``, ``N1``, ``N2`` (particle normal stress differences, [force/length^2]),
     ``sigma_xy`` (top-wall shear stress [force/length^2]), ``wall_normal_stress``
-    (`wall_normal_stress`) and the top-wall excess force ``dF_top`` (3,). Viscosities are NaN at zero shear rate. ``model``: the `Model` that gave ``solution``
+    (`wall_normal_stress`), the plug-flow measures ``plug_shear_rate``, ``slip_bottom``,
+    ``slip_top`` (`wallsd.analysis.plug`) and the top-wall excess force ``dF_top`` (3,). Viscosities are NaN at zero shear rate. ``model``: the `Model` that gave ``solution``
     (or its Scene)."""
     m = _walled(model, "observables")
     g = shear_rate(m, solution)
@@ -172,6 +174,9 @@ def observables(model, solution) -> dict:
     sigma = g + dF[0] / (L * W)
     out = {"shear_rate": g, "sigma_xy": sigma, "dF_top": np.array(dF),
            "wall_normal_stress": wall_normal_stress(m, solution)}
+    wv = solution.wall_velocities
+    out.update(plug_observables(solution.positions, solution.velocities, m.radii, float(m.cell.height),
+                                float(wv[0, 0]), float(wv[1, 0])))
     with np.errstate(divide="ignore", invalid="ignore"):
         out["eta_wall"] = sigma / g if g != 0 else np.nan
         if solution.stresslets is not None:

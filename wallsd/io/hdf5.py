@@ -18,10 +18,12 @@ Layout::
     /frames/wall_forces   (T, 2, 3)     [force]  excess per period, bottom/top (walls only), by
                           the reciprocal theorem (normal component: the squeeze flow)
     /frames/wall_velocities (T, 2, 3)   [velocity] bottom/top (walls only)
-    /frames/shear_rate, sigma_xy, eta_wall, wall_normal_stress, eta_stresslet, N1, N2  (T,)
-                          rheology per frame (walls only; `wallsd.rheology`; the last three at
-                          FTS level; wall_normal_stress since 2026-12-18: files written before
-                          lack it, and their wall_forces[..., 1] are NaN)
+    /frames/shear_rate, sigma_xy, eta_wall, wall_normal_stress, plug_shear_rate, slip_bottom,
+                          slip_top, eta_stresslet, N1, N2  (T,)
+                          rheology per frame (walls only; `wallsd.rheology`, `wallsd.analysis.plug`;
+                          the last three at FTS level; wall_normal_stress and the plug measures
+                          since 2026-12-18: files written before lack them, and their
+                          wall_forces[..., 1] are NaN)
     /program              with a wall program (`wallsd.scene.program`), written at close:
                           strain (T,), and by kind cycle_times, stroboscopic_msd (datasets) and
                           attrs eta1, eta2, cycles, t0, strain_at_off, recovered, reversal_time
@@ -55,7 +57,8 @@ from ..errors import SceneError
 #: Per-frame rheology written between walls (`wallsd.analysis.rheology.observables`); the last three
 #: need stresslets (FTS level).
 #: Per-frame rheology between walls; the last three need stresslets (FTS level).
-OBSERVABLES = ("shear_rate", "sigma_xy", "eta_wall", "wall_normal_stress", "eta_stresslet", "N1", "N2")
+OBSERVABLES = ("shear_rate", "sigma_xy", "eta_wall", "wall_normal_stress", "plug_shear_rate", "slip_bottom",
+               "slip_top", "eta_stresslet", "N1", "N2")
 STRESSLET_OBSERVABLES = ("eta_stresslet", "N1", "N2")
 
 

@@ -19,7 +19,8 @@ from .spec import Sweep
 __all__ = ["QUANTITIES", "member_stats", "summarize", "write_summary", "plot_sweep"]
 
 #: Per-frame rheology averaged per member (datasets of `wallsd.io.hdf5`).
-QUANTITIES = ("eta_wall", "eta_stresslet", "N1", "N2", "wall_normal_stress")
+QUANTITIES = ("eta_wall", "eta_stresslet", "N1", "N2", "wall_normal_stress", "plug_shear_rate", "slip_bottom",
+              "slip_top")
 
 
 def member_stats(path, skip: float = 0.0) -> dict:
