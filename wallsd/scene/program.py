@@ -168,7 +168,7 @@ class WallProgram:
         """The first switch time or cycle end strictly after ``t`` (the integrator stops there),
         or None."""
         t = float(t)
-        eps = 1e-12 * max(1.0, abs(t))
+        eps = 1e-9 * max(1.0, abs(t))  # a switch closer than this counts as passed (no sliver of a step)
         k = self.kind
         if k in ("oscillatory_strain", "oscillatory_stress"):
             n = math.floor(t / self.period + 1e-9) + 1
