@@ -142,9 +142,13 @@ def test_resume_with_other_output_spelling(tmp_path, monkeypatch):
 def test_resume_is_exact_with_multiple_time_stepping(tmp_path, monkeypatch, extra):
     # the adaptive step and the far-field reference configuration are part of the checkpoint
     monkeypatch.chdir(tmp_path)
-    _, resumed = assert_split_run_resumes_exactly(tmp_path, SCENE + extra, "pair.h5")
-    with h5py.File(resumed) as b:
+    full, resumed = assert_split_run_resumes_exactly(tmp_path, SCENE + extra, "pair.h5")
+    with h5py.File(resumed) as b, h5py.File(full) as a:
         assert "far_ref" in b["checkpoint"]
+        # the integrator's counters, summed over the two sessions of the resumed run
+        sa, sb = json.loads(a.attrs["run_stats"]), json.loads(b.attrs["run_stats"])
+        assert sa["steps"] == sb["steps"] == 10 and sa["solves"] == sb["solves"] >= 20
+        assert sa["rejected_error"] == sb["rejected_error"] and sa["rejected_overlap"] == sb["rejected_overlap"]
 
 
 def test_report_vtk_render_mesh_validate_and_set(tmp_path, monkeypatch, capsys):

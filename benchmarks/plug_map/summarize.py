@@ -35,6 +35,7 @@ def main(out_dir):
               f"{len(p['seeds'])} of {len(p['members'])} |")
     # the soak
     steps = nan = 0
+    rejected, recorded = 0, 0
     steps_06 = 0
     gmin_pair, gmin_wall = np.inf, np.inf
     per_strain = []
@@ -42,6 +43,10 @@ def main(out_dir):
     for f in sorted((out / "members").glob("*.h5")):
         with h5py.File(f, "r", locking=False) as h:
             sc = json.loads(h.attrs["scene"])
+            if "run_stats" in h.attrs:  # run files from 2026-12-18 on
+                st = json.loads(h.attrs["run_stats"])
+                rejected += st.get("rejected_error", 0) + st.get("rejected_overlap", 0)
+                recorded += 1
             g = h["frames"]
             n_steps = int(g["step"][-1]) if len(g["step"]) else 0
             steps += n_steps
@@ -68,7 +73,8 @@ def main(out_dir):
     print()
     print(f"soak: {steps} steps in all, {steps_06} at phi_A >= 0.6 (tau = 227); failed members {failed}; "
           f"datasets with NaN {nan}; smallest scaled gap sphere-sphere {gmin_pair:.3g}, sphere-wall {gmin_wall:.3g} "
-          f"(every frame, or 400 per run)" + (f"; wall-clock per strain unit {np.median(per_strain):.3g} s (median)"
+          f"(every frame, or 400 per run); rejected steps {rejected if recorded else 'not recorded'}"
+          f"{f' ({recorded} runs with counters)' if recorded else ''}" + (f"; wall-clock per strain unit {np.median(per_strain):.3g} s (median)"
                                               if per_strain else ""))
 
 

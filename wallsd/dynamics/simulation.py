@@ -80,7 +80,9 @@ class Simulation:
     ----------
     model : Model or Scene
     writers : objects with ``frame(frame: Frame)``, ``checkpoint(state, model_state)`` and
-        ``close()`` (e.g. `wallsd.io.hdf5.H5Writer`, `wallsd.io.progress.ProgressWriter`)
+        ``close()`` (e.g. `wallsd.io.hdf5.H5Writer`, `wallsd.io.progress.ProgressWriter`), and
+        optionally ``run_stats(counts)``: the integrator's counters of this call of `run` (steps,
+        solves, rejected_error, rejected_overlap, far_field_builds), handed over before close
     state : State or None, start from here (resume) instead of the scene's positions
     model_state : dict or None, the model's checkpoint data to restore (resume)
     integrator : object with ``step(velocity_fn, state, U0, until) -> (State, h)`` or None (the
@@ -143,6 +145,7 @@ class Simulation:
 
         model.timings.clear()
         builds0 = model.far.builds
+        step0 = self.state.step
         t_start = _time.perf_counter()
         short = 0
         try:
@@ -166,7 +169,12 @@ class Simulation:
             self.last_solution = final
             self._frame(final)
         finally:
+            counts = {k: int(self.stats.get(k, 0)) for k in ("solves", "rejected_error", "rejected_overlap")}
+            counts["steps"] = int(self.state.step - step0)
+            counts["far_field_builds"] = int(model.far.builds - builds0)
             for w in self.writers:
+                if hasattr(w, "run_stats"):  # e.g. the run file's integrator counters (H5Writer)
+                    w.run_stats(counts)
                 w.close()
         self.stats["far_field_builds"] = model.far.builds - builds0
         tim = dict(model.timings)

@@ -24,6 +24,8 @@ Layout::
                           the last three at FTS level; wall_normal_stress and the plug measures
                           since 2026-12-18: files written before lack them, and their
                           wall_forces[..., 1] are NaN)
+    attrs run_stats       JSON: the integrator's counters summed over the run's sessions
+                          (steps, solves, rejected_error, rejected_overlap, far_field_builds)
     /program              with a wall program (`wallsd.scene.program`), written at close:
                           strain (T,), and by kind cycle_times, stroboscopic_msd (datasets) and
                           attrs eta1, eta2, cycles, t0, strain_at_off, recovered, reversal_time
@@ -281,6 +283,17 @@ class H5Writer:
             self._checkpoint = None
         self.f.flush()
         self._flushed = _time.monotonic()
+
+    def run_stats(self, counts: dict) -> None:
+        """Add the integrator's counters of one `Simulation.run` (steps, solves, rejected_error,
+        rejected_overlap, far_field_builds) to the file's ``run_stats`` attribute (JSON), summed
+        over the sessions of a resumed run (a session killed before its end adds nothing)."""
+        if self.f is None or not self.f.id.valid:
+            return
+        old = json.loads(self.f.attrs["run_stats"]) if "run_stats" in self.f.attrs else {}
+        for k, v in counts.items():
+            old[k] = int(old.get(k, 0)) + int(v)
+        self.f.attrs["run_stats"] = json.dumps(old)
 
     def close(self) -> None:
         """Write what is queued (and, with a wall program, the ``/program`` group) and close the
