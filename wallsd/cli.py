@@ -180,6 +180,19 @@ def _cmd_run(args) -> int:
     return 0
 
 
+def _run_program(path):
+    """The `wallsd.scene.program.WallProgram` of a run file's stored scene, or None."""
+    import json
+
+    import h5py
+
+    from .scene.program import WallProgram
+
+    with h5py.File(path, "r", locking=False) as f:
+        prog = (json.loads(f.attrs["scene"]).get("walls") or {}).get("program")
+    return None if not prog else WallProgram.from_dict(prog)
+
+
 def _print_viscosity(path) -> None:
     """The run's mean relative viscosity (wall route) with its block-averaged error bar."""
     from .io.runfile import series_averages
@@ -188,15 +201,10 @@ def _print_viscosity(path) -> None:
     b = av["eta_wall"]
     if b is None:
         return
-    import json
-
-    import h5py
-
-    with h5py.File(path, "r", locking=False) as f:
-        if json.loads(f.attrs["scene"]).get("walls", {}).get("program"):
-            print("a wall program drives this run: `wallsd report` gives its observables (eta', eta'', "
-                  "stroboscopic displacements, recovered strain)")
-            return
+    if _run_program(path) is not None:
+        print("a wall program drives this run: `wallsd report` gives its observables (eta', eta'', "
+              "stroboscopic displacements, recovered strain)")
+        return
     note = "" if b.converged else " (error bar not converged: run longer)"
     print(f"mean relative viscosity eta_r = {b.mean:.4f} +- {b.stderr:.2g} (wall force, {av['frames_used']} frames, "
           f"t = {av['t_first']:.4g} .. {av['t_last']:.4g}){note}")
@@ -378,13 +386,8 @@ def _cmd_report(args) -> int:
         print("no rheology in this file (a scene without walls)")
         return 0
     print(f"{'quantity':<18} {'mean':>12} {'std. error':>12} {'blocks':>7}")
-    import json
-
-    import h5py
-
-    with h5py.File(args.run, "r", locking=False) as f:
-        prog = (json.loads(f.attrs["scene"]).get("walls") or {}).get("program") or {}
-    signed = prog.get("kind") in ("oscillatory_strain", "oscillatory_stress", "reversal", "piecewise", "creep_recovery")
+    prog = _run_program(args.run)
+    signed = prog is not None and prog.kind != "start_up"  # the others' rate passes through 0 (or jumps there)
     for n in av["present"]:
         b = av[n]
         if signed and n in ("eta_wall", "eta_stresslet"):  # sigma / rate: singular where the program's rate is 0
@@ -398,22 +401,25 @@ def _cmd_report(args) -> int:
     if "wall_normal_stress" not in av["present"] and "eta_wall" in av["present"]:
         print(f"{'wall_normal_stress':<18} {'missing':>12}  (the file was written before wallsd recorded the "
               "wall-normal stress)")
-    _report_program(args.run, args.skip)
+    run = summary = None
+    if prog is not None or args.plots:
+        from .io.runfile import read_run
+
+        run = read_run(args.run)  # once, for the program's summary and the plots
+    if prog is not None:
+        summary = _report_program(run, prog, args.skip)
     if args.plots:
-        _report_plots(args.run, args.plots, args.skip)
+        _report_plots(args.run, args.plots, args.skip, run=run, program=(prog, summary))
     return 0
 
 
-def _report_program(path, skip: float) -> None:
-    """The wall program's observables (`wallsd.analysis.protocols.program_summary`), when the run
-    has one."""
-    from .io.runfile import read_run
+def _report_program(run, prog, skip: float) -> dict | None:
+    """Print a wall program's observables (`wallsd.analysis.protocols.program_summary`) and return
+    them (None when the file has no per-frame stress)."""
     from .analysis.protocols import program_summary
 
-    run = read_run(path)
-    prog = run.scene.walls.program if run.scene_dict.get("walls") else None
-    if prog is None or not run.observables or "sigma_xy" not in run.observables:
-        return
+    if not run.observables or "sigma_xy" not in run.observables:
+        return None
     s = program_summary(prog, run.time, run.positions, run.observables["sigma_xy"], run.wall_velocities[:, 1, 0],
                         run.height, run.period, skip)
     print(f"wall program: {prog.kind}; strain at the last frame {s['strain'][-1]:.6g}")
@@ -429,27 +435,24 @@ def _report_program(path, skip: float) -> None:
               f"since: {s['recovered']:.6g}")
     if "reversal_time" in s:
         print(f"  reversal at t = {s['reversal_time']:.6g} (strain {prog.strain:g})")
+    return s
 
 
-def _program_plots(run, out, stem) -> list:
-    """A wall program's pictures: the Lissajous curve (stress against strain) and the
-    stroboscopic displacement per cycle of an oscillatory program; the viscosity against the strain
-    travelled of a reversal."""
+def _program_plots(run, prog, s, out, stem) -> list:
+    """A wall program's pictures from its summary ``s``: the Lissajous curve (stress against strain)
+    and the stroboscopic displacement per cycle of an oscillatory program; the viscosity against the
+    strain travelled of a reversal."""
     import numpy as np
 
-    from .analysis.protocols import program_summary
     from .render import plot_trace
 
-    prog = run.scene.walls.program if run.scene_dict.get("walls") else None
-    if prog is None or not run.observables or "sigma_xy" not in run.observables:
+    if prog is None or s is None:
         return []
-    sigma = run.observables["sigma_xy"]
-    s = program_summary(prog, run.time, run.positions, sigma, run.wall_velocities[:, 1, 0], run.height, run.period)
     gam = s["strain"]
     out_files = []
     if "stroboscopic_msd" in s:
-        out_files.append(plot_trace(gam, sigma, out / f"{stem}_lissajous.png", xlabel="strain gamma",
-                                    ylabel="wall shear stress sigma_xy"))
+        out_files.append(plot_trace(gam, run.observables["sigma_xy"], out / f"{stem}_lissajous.png",
+                                    xlabel="strain gamma", ylabel="wall shear stress sigma_xy"))
         msd = s["stroboscopic_msd"]
         if len(msd):
             out_files.append(plot_trace(np.arange(1, len(msd) + 1), msd, out / f"{stem}_stroboscopic.png",
@@ -462,14 +465,16 @@ def _program_plots(run, out, stem) -> list:
     return out_files
 
 
-def _report_plots(run_path, out_dir, skip) -> None:
+def _report_plots(run_path, out_dir, skip, *, run=None, program=(None, None)) -> None:
+    """The report's pictures; ``run``: the file already read; ``program``: (its WallProgram, the
+    summary `_report_program` printed) or (None, None)."""
     import numpy as np
 
     from .io.runfile import read_run
     from .analysis.observables import concentration_profile, pair_correlation, velocity_profile
     from .render import plot_profile, plot_trace
 
-    run = read_run(run_path)
+    run = read_run(run_path) if run is None else run
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     keep = run.time >= skip
@@ -492,7 +497,7 @@ def _report_plots(run_path, out_dir, skip) -> None:
         if np.allclose(run.positions[..., 2], 0.0):
             pc = pair_correlation(run.positions[keep], run.radii, H, L, min(L / 2, H) * 0.99, 40)
             written.append(plot_trace(pc.r, pc.g, out / f"{stem}_g_of_r.png", xlabel="r / a", ylabel="g(r)"))
-    written += _program_plots(run, out, stem)
+    written += _program_plots(run, *program, out, stem)
     for w in written:
         print(f"wrote {w}")
 

@@ -150,7 +150,7 @@ def wall_normal_stress(model, solution) -> float:
     slab's balance along z (the slab meets pure fluid at the reservoir pressure):
     ``sigma_wall ~ Pi_zz - Pi_yy = -N2`` in the mean, with the wall weighting each sphere's
     stresslet by 6 eta (1 - eta) (eta = y/H) where the volume average weights all heights alike
-    (docs/rheology.md)."""
+    (docs/physics.md)."""
     m = _walled(model, "wall_normal_stress")
     f = -float(solution.wall_forces[1, 1])
     ip = m.scene.interparticle
@@ -165,7 +165,8 @@ def observables(model, solution) -> dict:
     ``eta_stresslet``, ``N1``, ``N2`` (particle normal stress differences, [force/length^2]),
     ``sigma_xy`` (top-wall shear stress [force/length^2]), ``wall_normal_stress``
     (`wall_normal_stress`), the plug-flow measures ``plug_shear_rate``, ``slip_bottom``,
-    ``slip_top`` (`wallsd.analysis.plug`) and the top-wall excess force ``dF_top`` (3,). Viscosities are NaN at zero shear rate. ``model``: the `Model` that gave ``solution``
+    ``slip_top`` (`wallsd.analysis.plug`) and the top-wall excess force ``dF_top`` (3,).
+    Viscosities are NaN at zero shear rate. ``model``: the `Model` that gave ``solution``
     (or its Scene)."""
     m = _walled(model, "observables")
     g = shear_rate(m, solution)

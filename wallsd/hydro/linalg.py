@@ -38,6 +38,9 @@ __all__ = ["RESIDUAL_TOL", "SAFE_DENSE_N", "TILE", "spd_inverse", "partitioned_s
            "check_memory", "available_memory", "retain_freed_memory",
            "blas_threads", "SMALL_BLAS_N"]
 
+#: The guess an SPD failure's message makes when the caller has no better advice.
+UNPHYSICAL = "the configuration is probably unphysical (overlapping or touching spheres)"
+
 #: Relative residual above which a solve is rejected.
 RESIDUAL_TOL = 1e-8
 
@@ -188,10 +191,7 @@ def _factor_spd(A: np.ndarray, what: str, *, overwrite: bool = False):
             return c, False
         return cholesky_upper(A), False
     except np.linalg.LinAlgError:
-        raise SolverError(
-            f"{what} is not positive definite (Cholesky failed, size {A.shape[0]}); the "
-            "configuration is probably unphysical (overlapping or touching spheres)"
-        ) from None
+        raise SolverError(f"{what} is not positive definite (Cholesky failed, size {A.shape[0]}); {UNPHYSICAL}") from None
 
 
 def spd_inverse(A: np.ndarray, what: str, advice: str | None = None) -> np.ndarray:
@@ -199,7 +199,7 @@ def spd_inverse(A: np.ndarray, what: str, advice: str | None = None) -> np.ndarr
     returned symmetric. Raises SolverError if A is not positive definite (with ``advice``, or the
     guess that the configuration is unphysical)."""
     n = A.shape[0]
-    advice = advice or "the configuration is probably unphysical (overlapping or touching spheres)"
+    advice = advice or UNPHYSICAL
     if tiled_for(n):  # large: the tiled factor, then A^-1 by column tiles (no large potrf, potri, gemm)
         try:
             U = cholesky_upper(A)

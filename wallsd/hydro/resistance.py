@@ -24,12 +24,9 @@ import scipy.linalg as sla
 
 from .._kernels.blocks import block_matvec, block_scatter
 from ..errors import SolverError
-from .linalg import TILE, cholesky_upper, matmul, spd_inverse, tiled_for
+from .linalg import TILE, UNPHYSICAL, cholesky_upper, matmul, spd_inverse, tiled_for
 
 __all__ = ["SchurInverse", "NearField", "ResistanceOperator"]
-
-_UNPHYSICAL = "the configuration is probably unphysical (overlapping or touching spheres)"
-
 
 def _trsm(U: np.ndarray, B: np.ndarray, trans: str) -> np.ndarray:
     """``U^-1 B`` (trans "N") or ``U^-T B`` (trans "T") for upper triangular U; by column tiles of
@@ -61,7 +58,7 @@ class SchurInverse:
         self.n = M.shape[0]
         self.f = np.asarray(f, dtype=np.int64)
         self.s = np.asarray(s, dtype=np.int64)
-        advice = advice or _UNPHYSICAL
+        advice = advice or UNPHYSICAL
         if len(self.s) == 0:
             self.Uc = self.Y = None
             self.ff = spd_inverse(M if len(self.f) == self.n else M[np.ix_(self.f, self.f)], what, advice)

@@ -58,7 +58,6 @@ from ..errors import SceneError
 
 #: Per-frame rheology written between walls (`wallsd.analysis.rheology.observables`); the last three
 #: need stresslets (FTS level).
-#: Per-frame rheology between walls; the last three need stresslets (FTS level).
 OBSERVABLES = ("shear_rate", "sigma_xy", "eta_wall", "wall_normal_stress", "plug_shear_rate", "slip_bottom",
                "slip_top", "eta_stresslet", "N1", "N2")
 STRESSLET_OBSERVABLES = ("eta_stresslet", "N1", "N2")
@@ -160,6 +159,7 @@ class H5Writer:
         self._last_step = -1
         self._flushed = None  # monotonic time of the last flush of frames
         self.flush_seconds = flush_interval() if flush_seconds is None else float(flush_seconds)
+        self.program = None if scene.walls is None else scene.walls.program  # its cycle ends are always written
         if not self.path.parent.exists():
             raise SceneError(
                 f"[run] output: directory {str(self.path.parent)!r} does not exist; create it or "
@@ -212,8 +212,7 @@ class H5Writer:
         state, solution = frame.state, frame.solution
         if self.f is None:
             self._open()
-        prog = self.model.scene.walls.program if self.model.scene.walls is not None else None
-        if state.step % self.every and not (prog is not None and prog.is_cycle_end(state.time)):
+        if state.step % self.every and not (self.program is not None and self.program.is_cycle_end(state.time)):
             return  # (a wall program's cycle ends are always written: the stroboscopic frames)
         if self._frames is None:  # dataset handles, looked up once
             self._frames = {name: self.f["frames"][name] for name in self.f["frames"]}
@@ -308,13 +307,13 @@ class H5Writer:
     def _write_program(self) -> None:
         """``/program``: `wallsd.analysis.protocols.program_summary` of all the frames on disk
         (rewritten by every close, so a resumed run's group covers the whole run)."""
-        w = self.model.scene.walls
-        if w is None or w.program is None or "sigma_xy" not in self.f["frames"]:
+        if self.program is None or "sigma_xy" not in self.f["frames"]:
             return
         from ..analysis.protocols import program_summary
 
+        w = self.model.scene.walls
         g = self.f["frames"]
-        s = program_summary(w.program, g["time"][...], g["positions"][...], g["sigma_xy"][...],
+        s = program_summary(self.program, g["time"][...], g["positions"][...], g["sigma_xy"][...],
                             g["wall_velocities"][:, 1, 0], float(w.height), float(w.period))
         if "program" in self.f:
             del self.f["program"]

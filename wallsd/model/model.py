@@ -215,6 +215,8 @@ class Model:
                      + (f", {self.walls.n_patches} wall patches)" if self.walls is not None else ")"),
                      "use fewer spheres, or coarser or fewer patches ([walls] patch_size, patch_growth, half_width)")
         self.dofs = self.plan.dofs
+        self._ft = self.dofs.mask([0, 1, 2, 3, 4, 5])  # force-torque entries; the rest are stresslet entries
+        self._ft_entries, self._s_entries = np.nonzero(self._ft)[0], np.nonzero(~self._ft)[0]
         s = scene.spheres
         self.radii = np.array(s.radii, dtype=float)
         self.fixed = np.array(s.fixed, dtype=bool)
@@ -293,7 +295,7 @@ class Model:
         return wall_corrected_mobility(positions, self.radii, self.dofs, self.walls)
 
     def _far_matrix(self, positions):
-        factored = self.plan.route == "resistance"  # spd_inverse proves it positive definite
+        factored = self.plan.route == "resistance"  # its SchurInverse proves it positive definite
 
         def build(x):
             with self.timings("far_field"):
@@ -308,8 +310,7 @@ class Model:
 
         def invert(A):
             with self.timings("inverse"):
-                ft = self.dofs.mask([0, 1, 2, 3, 4, 5])
-                return SchurInverse(A, np.nonzero(ft)[0], np.nonzero(~ft)[0], "the far-field grand mobility",
+                return SchurInverse(A, self._ft_entries, self._s_entries, "the far-field grand mobility",
                                     TABLE_ADVICE if self.wall_table is not None else None)
 
         return M, self.far.inverse(invert)
@@ -373,8 +374,7 @@ class Model:
     def _known_velocities(self) -> np.ndarray:
         """Where the velocity-like unknowns are given: fixed spheres' force-torque entries and
         every strain entry."""
-        ft = self.dofs.mask([0, 1, 2, 3, 4, 5])
-        return ~(ft & np.repeat(~self.fixed, self.dofs.per_sphere))
+        return ~(self._ft & np.repeat(~self.fixed, self.dofs.per_sphere))
 
     def _solver(self, positions) -> PartitionedSolver:
         """The partitioned solver of one configuration: M on the mobility route (forces known on

@@ -27,9 +27,9 @@ sigma', and the ambient Couette strain's volume term cancels against the single-
   The pressure reference is the fluid far along z (the reservoir around the slab).
 
 The bottom wall's force follows from the balance top + bottom = -sum_a F_a (the spheres'
-forces are carried by the walls alone). The patch model itself fixes each wall's normal traction
-only up to a uniform pressure on both walls (a pressure pushes on an incompressible fluid without
-moving it), which is why the direct patch sum does not give the split (docs/rheology.md).
+forces are carried by the walls alone). The direct sum of the patch forces
+(`wallsd.analysis.rheology.wall_forces_direct`) is an independent route to the same split: it
+agrees to about 1e-4 of the force (tests/physics/test_wall_normal_force.py; docs/physics.md).
 """
 
 from __future__ import annotations

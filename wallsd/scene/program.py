@@ -169,19 +169,10 @@ class WallProgram:
         or None."""
         t = float(t)
         eps = 1e-9 * max(1.0, abs(t))  # a switch closer than this counts as passed (no sliver of a step)
-        k = self.kind
-        if k in ("oscillatory_strain", "oscillatory_stress"):
+        if self.kind in ("oscillatory_strain", "oscillatory_stress"):
             n = math.floor(t / self.period + 1e-9) + 1
             return n * self.period
-        if k == "start_up":
-            cands = [self.start]
-        elif k == "reversal":
-            cands = [self.reversal_time]
-        elif k == "creep_recovery":
-            cands = [self.duration]
-        else:
-            cands = [v for s in self.segments for v in (s["start"], s["end"])]
-        later = [c for c in cands if c > t + eps]
+        later = [c for c in self.switches if c > t + eps]
         return min(later) if later else None
 
     @property
