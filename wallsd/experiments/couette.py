@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .packings import random_monolayer
+from .packings import cluster_monolayer, random_monolayer
 from ..errors import SceneError
 from ..analysis.observables import block_average, clusters, spanning_clusters
 from ..dynamics.simulation import Simulation
@@ -37,13 +37,13 @@ CLUSTER_GAP = 0.1
 
 
 def couette_cell(n: int = 49, phi_area: float = 0.4, *, height: float | None = None, aspect: float = 1.0,
-                 wall_speed: float = 1.0, shear_stress: float | None = None, seed: int = 0,
-                 lubrication: bool = True, repulsion: tuple[float, float] | None = None,
+                 wall_speed: float = 1.0, shear_stress: float | None = None, seed: int = 0, start: str = "random",
+                 lubrication: bool = True, repulsion: tuple[float, float] | str | None = None,
                  polydisperse=None, patch_size: float = 1.0, patch_growth: float = 1.4, images: int = 0,
                  dt: float = 0.1, tolerance: float = 1e-3, duration: float | None = None, steps: int = 100,
                  far_field_refresh: float = 0.0, min_gap: float = 0.05, wall_gap: float = 0.05,
                  far_field: str = "dense", output: str = "wallsd_couette.h5", name: str | None = None) -> Scene:
-    """A Couette-cell scene with a random start.
+    """A Couette-cell scene with a random (or a compact-cluster) start.
 
     Parameters
     ----------
@@ -52,8 +52,11 @@ def couette_cell(n: int = 49, phi_area: float = 0.4, *, height: float | None = N
         H = 19.6, a/H = 0.051)
     wall_speed : top-wall x velocity (set velocity; bottom at rest)
     shear_stress : if given, set force instead: the top wall is driven by this shear stress
-    seed : random start; lubrication : two-sphere and particle-wall lubrication
-    repulsion : (F0, tau) of the interparticle repulsion, or None
+    seed : seed of the start; lubrication : two-sphere and particle-wall lubrication
+    start : "random" (`wallsd.experiments.packings.random_monolayer`: uniform over the cell) or
+        "cluster" (`cluster_monolayer`: one compact patch at phi_A = 0.75 in the middle)
+    repulsion : (F0, tau) of the interparticle repulsion, or None (or "none", e.g. in a sweep):
+        no repulsion, only the hard-sphere overlap policy
     polydisperse : (ratio, fraction) passed to `wallsd.experiments.packings.random_monolayer`
     patch_size, patch_growth, images : the patch walls (`[walls]`)
     dt, tolerance, duration, steps : `[run]` (Heun, adaptive)
@@ -67,8 +70,15 @@ def couette_cell(n: int = 49, phi_area: float = 0.4, *, height: float | None = N
         if a is None:
             raise SceneError("couette_cell: give height explicitly for polydisperse cells")
         height = math.sqrt(n * math.pi / (phi_area * aspect))
-    pos, radii, L = random_monolayer(n, phi_area, height, None, polydisperse=polydisperse, min_gap=min_gap,
-                                     wall_gap=wall_gap, seed=seed)
+    starts = {"random": random_monolayer, "cluster": cluster_monolayer}
+    if start not in starts:
+        raise SceneError(f"couette_cell: start must be one of {sorted(starts)}, got {start!r}")
+    if isinstance(repulsion, str):
+        if repulsion != "none":
+            raise SceneError(f"couette_cell: repulsion must be (F0, tau), None or 'none', got {repulsion!r}")
+        repulsion = None
+    pos, radii, L = starts[start](n, phi_area, height, None, polydisperse=polydisperse, min_gap=min_gap,
+                                  wall_gap=wall_gap, seed=seed)
     walls = {"height": float(height), "period": float(L), "patch_size": patch_size, "patch_growth": patch_growth,
              "images": images, "far_field": far_field}
     if shear_stress is None:

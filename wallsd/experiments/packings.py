@@ -172,6 +172,56 @@ def random_monolayer(n, phi_area, height, period=None, *, radius=1.0, polydisper
     return positions, radii, L
 
 
+#: Area fractions tried for the compact cluster of `cluster_monolayer`, densest first [1]: the
+#: relaxation of `random_monolayer` in the cluster's own box (with its hard edges) reaches 0.75
+#: for most n with gaps of 0.05 a, and jams above ~0.78.
+CLUSTER_FRACTIONS = (0.75, 0.72, 0.70, 0.65)
+
+
+def cluster_monolayer(n, phi_area, height, period=None, *, radius=1.0, polydisperse=None, min_gap=1e-2,
+                      wall_gap=1e-2, mc_sweeps=50, seed=0):
+    """A monolayer bunched into one compact cluster in the middle of the cell.
+
+    The seed paper describes its plug-flow start as "all bunched together in a single cluster"
+    without saying how; this is the reading used by ``couette_cell(start="cluster")``: the ``n``
+    spheres are packed at the area fraction ``phi_c`` (the first of `CLUSTER_FRACTIONS` that
+    the relaxation reaches, or ``phi_area`` if that is higher) in a square patch of side
+    ``s = sqrt(sum(pi a^2) / phi_c)`` centred in the cell, by `random_monolayer` on that patch
+    (its own periodic box, so that once placed in the larger cell every gap only grows). Where
+    the square is taller than the cell it takes the cell's height and the length that gives the
+    same fraction; where that is longer than the period the cluster is the whole cell (a random
+    start). Arguments and returns as `random_monolayer` (``period`` and ``phi_area`` refer to the
+    whole cell); same errors, plus a cluster that jams at every fraction tried.
+    """
+    n = number(n, "cluster_monolayer: n", integer=True, positive=True)
+    cell_h = number(height, "cluster_monolayer: height", positive=True)
+    radii = _radii(n, radius, polydisperse)
+    area = math.pi * float(np.sum(radii**2))
+    L = _period(n, phi_area, period, area, cell_h)
+    errors = []
+    phi_cell = area / (L * cell_h)
+    for frac in sorted({max(f, phi_cell) for f in CLUSTER_FRACTIONS}, reverse=True):
+        phi_c = frac
+        h_c = min(math.sqrt(area / phi_c), cell_h)
+        l_c = area / (phi_c * h_c)
+        if l_c > L:
+            l_c, h_c = L, min(cell_h, area / (phi_c * L))
+        try:
+            pos, radii, _ = random_monolayer(n, None, h_c, l_c, radius=radii, min_gap=min_gap, wall_gap=wall_gap,
+                                             mc_sweeps=mc_sweeps, seed=seed)
+            break
+        except SceneError as exc:
+            errors.append(f"{l_c:.4g} x {h_c:.4g} a at phi_A = {phi_c:.3g}: {exc}")
+    else:
+        raise SceneError("cluster_monolayer: the cluster could not be packed: " + "; ".join(errors)
+                         + "; use a random start") from None
+    pos[:, 0] += 0.5 * (L - l_c)
+    pos[:, 1] += 0.5 * (cell_h - h_c)
+    pos = SlitCell(cell_h, L).wrap(pos)
+    _verify(pos, radii, L, cell_h, min_gap, wall_gap)
+    return pos, radii, L
+
+
 # ----------------------------------------------------------------------------- arguments
 
 
