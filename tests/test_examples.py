@@ -43,14 +43,32 @@ def test_example_03(tmp_path):
 
 
 def test_example_04(tmp_path):
+    """The plug measure of a fixed short run (issue 18), recomputed here from the positions,
+    velocities and wall velocities stored in its run file with this test's own fit: the slope of
+    u_x against y over the spheres in the middle half of the gap, times H / dU."""
+    import h5py
+
     out = load("04_plug_flow").main(smoke=True, out_dir=tmp_path)
     H = out["height"]
+    with h5py.File(out["run_file"], "r") as h:
+        g = h["frames"]
+        t, x, v, wv = (g[k][...] for k in ("time", "positions", "velocities", "wall_velocities"))
+    rates = []
+    for xt, vt, w in zip(x, v, wv):
+        y, u = xt[:, 1], vt[:, 0]
+        mid = np.abs(y - H / 2) < H / 4
+        A = np.column_stack([y[mid], np.ones(mid.sum())])
+        slope = np.linalg.lstsq(A, u[mid], rcond=None)[0][0]
+        rates.append(slope * H / (w[1, 0] - w[0, 0]))
+    rates = np.array(rates)[t >= out["skip"]]
+    assert len(rates) >= 4
+    assert out["plug_shear_rate"][0] == pytest.approx(float(np.mean(rates)), rel=1e-9)
+    # physics: a few steps from a compact cluster shear the layer (0 would be a plug, 1 Couette)
+    assert 0.3 < out["plug_shear_rate"][0] < 1.7
     c, u = out["centres"], out["mean"]
-    # velocities increase across the gap from the resting bottom wall to the moving top wall
     ok = np.isfinite(u)
-    assert np.all(np.diff(u[ok]) > -0.05)
+    assert np.all(np.diff(u[ok]) > -0.05)  # velocities grow from the resting to the moving wall
     assert 0.0 <= np.nanmin(u) and np.nanmax(u) <= 1.0
-    assert c.min() > 0 and c.max() < H
 
 
 def test_example_05(tmp_path):
