@@ -41,14 +41,62 @@ def test_lone_sphere_near_a_wall_is_the_exact_sphere_plane_resistance(eps):
     e = sc.spheres.positions[0, 1] - 1.0
     f = plane_scalars(e)
     Rex = np.tensordot(f, basis_tensors([0.0, -1.0, 0.0]), axes=1)
-    exact = [NAMES.index(n) for n in ("XA", "YA", "YB", "XC", "YC", "YG", "YH")]
+    exact = [NAMES.index(n) for n in ("XA", "YA", "YB", "XC", "YC", "XG", "YG", "YH", "XM")]
     # every entry carried by an exact function: (1,1) XA, (0,0),(2,2) YA, (5,0) YB, (4,4) XC,
     # (3,3),(5,5) YC, (7,0) YG (stresslet xy from U_x), (7,5) YH
     for c in [(1, 1), (0, 0), (2, 2), (5, 0), (3, 2), (4, 4), (3, 3), (5, 5), (7, 0), (7, 5)]:
         assert R[c] == pytest.approx(Rex[c], rel=1e-9, abs=1e-12 * abs(Rex[1, 1])), c
-    assert len(exact) == 7
+    assert len(exact) == 9
     assert np.abs(R - R.T).max() <= 1e-12 * np.abs(R).max()
     assert np.linalg.eigvalsh(R).min() > 0
+
+
+# strain modes E' (on the fluid: columns -E_inf) about the bottom-wall normal n = e_y, d = -e_y
+_I3 = np.eye(3)
+_MODES = {
+    "XM": np.outer(_I3[1], _I3[1]) - _I3 / 3,                          # m = 0: axisymmetric
+    "YM": np.outer(_I3[0], _I3[1]) + np.outer(_I3[1], _I3[0]),         # m = 1: t n + n t
+    "ZM": np.outer(_I3[0], _I3[0]) - np.outer(_I3[2], _I3[2]),         # m = 2: in the wall plane
+}
+
+
+@pytest.mark.parametrize("eps", [2e-6, 1e-3, 0.05, 0.5, 1.0])
+def test_lone_sphere_near_wall_stresslets_in_every_mode(eps):
+    """The near-wall stresslet of a lone sphere through the engine (grand resistance of a scene,
+    within half the wall cutoff) in each mode: normal translation (XG, also read as the normal
+    force from the axisymmetric strain, R_FE = R_SU^T), and the three strain modes m = 0, 1, 2
+    (XM, YM, ZM). XG and XM equal the exact table (`wallsd.hydro.spherewall.resistance_scalars`,
+    validated in tests/validation/test_sphere_wall_axisymmetric.py) to 1e-9; YM and ZM, still
+    approximate, equal the engine's documented stand-in (one-wall far field + tapered singular
+    term, `plane_resistance_scalars`)."""
+    from wallsd._kernels.mobility import _basis
+    from wallsd.hydro.spherewall import resistance_scalars
+    from wallsd.walls.lubrication import plane_resistance_scalars
+
+    sc = _scene([[5.0, 1.0 + eps, 0.0]], 20.0, 16.0)
+    e = sc.spheres.positions[0, 1] - 1.0
+    R = wallsd.grand_resistance(sc).matrix
+    B = _basis()
+    assert np.allclose(np.einsum("mij,nij->mn", B, B), np.eye(5))       # orthonormal S/E basis
+    table = resistance_scalars(e)
+    engine_approx = plane_resistance_scalars(e)
+    D = _MODES["XM"]
+    # S from U_y (U = e_y = -d): S = -4 pi XG (dd - I/3); F_y from E' = D: 4 pi XG (d.D.d) d_y
+    S = np.einsum("m,mij->ij", R[6:11, 1], B)
+    xg_s = -np.sum(S * D) / (4 * np.pi * np.sum(D * D))
+    xg_f = -R[1, 6:11] @ np.einsum("mij,ij->m", B, D) / (4 * np.pi * (2.0 / 3.0))
+    ref = table[NAMES.index("XG")]
+    assert xg_s == pytest.approx(ref, rel=1e-9) and xg_f == pytest.approx(ref, rel=1e-9)
+    for name, E in _MODES.items():
+        S = np.einsum("m,mij->ij", R[6:11, 6:11] @ np.einsum("mij,ij->m", B, E), B)
+        val = np.sum(S * E) / (20.0 / 3.0 * np.pi * np.sum(E * E))
+        # the stresslet is along the mode: no leakage into the other modes
+        assert np.abs(S - val * 20.0 / 3.0 * np.pi * E).max() <= 1e-9 * abs(val) * 20
+        ref = table[NAMES.index(name)] if name == "XM" else engine_approx[NAMES.index(name)]
+        assert val == pytest.approx(ref, rel=1e-9), (name, val, ref)
+    # XM is the full function, not its singular terms (constant 2.53 near contact, -> 1 far away)
+    L = np.log(1 / e)
+    assert abs(table[NAMES.index("XM")] - (0.6 / e - 1.08 * L)) > 0.4
 
 
 def test_no_jump_where_the_wall_correction_ends():

@@ -100,4 +100,10 @@ def swan_brady_scalars(h: float) -> dict:
         "YC": R[4, 4] / (8 * pi),
         "YG": -R[7, 0] / (np.sqrt(2.0) * 4 * pi),      # S_xz from U_x = -4 pi YG; component sqrt2 S_xz
         "YH": R[7, 4] / (np.sqrt(2.0) * 8 * pi),       # S_xz from Omega_y = +8 pi YH
+        # S from U_z: S = -4 pi XG (e_z e_z - I/3); component on (xx+yy-2zz)/sqrt6 = 8 pi XG/sqrt6
+        "XG": R[10, 2] * np.sqrt(6.0) / (8 * pi),
+        # M on the orthonormal strain basis: (20/3) pi times XM (m = 0), YM (xz, yz), ZM (xy, xx-yy)
+        "XM": R[10, 10] / (20 * pi / 3),
+        "YM": R[7, 7] / (20 * pi / 3),
+        "ZM": R[9, 9] / (20 * pi / 3),
     }

@@ -39,6 +39,7 @@ ROOT = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, HERE)
 sys.path.insert(0, ROOT)
 
+import axisym as ax  # noqa: E402
 import bipolar as bf  # noqa: E402
 import bipolar_mp as bm  # noqa: E402
 from far_field import swan_brady_scalars  # noqa: E402
@@ -52,15 +53,16 @@ DPS = 40                 # mpmath digits
 N_NEAR = 7               # panels in u on [ln 1e-6, 0] (remainder after the singular terms)
 N_FAR = 4                # panels in u on [0, ln 1e3] (scaled far-field form)
 DEG = 16                 # Chebyshev degree per panel (Lobatto nodes)
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2
 
-EXACT = ("XA", "YA", "YB", "XC", "YC", "YG", "YH")
-#: near contact f ~ a/eps + b ln(1/eps) + ...: (a, b) (fs 4.3, 4.4, 4.7, 5.1)
+EXACT = ("XA", "YA", "YB", "XC", "YC", "XG", "YG", "YH", "XM")
+#: near contact f ~ a/eps + b ln(1/eps) + ...: (a, b) (fs 4.3, 4.4, 4.7, 5.1, 5.2)
 SING = {"XA": (1.0, 0.2), "YA": (0.0, 8 / 15), "YB": (0.0, -0.2), "XC": (0.0, 0.0),
-        "YC": (0.0, 0.4), "YG": (0.0, 0.7), "YH": (0.0, -0.1)}
+        "YC": (0.0, 0.4), "XG": (1.5, -1.2), "YG": (0.0, 0.7), "YH": (0.0, -0.1),
+        "XM": (0.6, -1.08)}
 #: far field f ~ f_inf + O((a/h)^p): (f_inf, p)
 FAR = {"XA": (1.0, 1), "YA": (1.0, 1), "YB": (0.0, 4), "XC": (1.0, 3), "YC": (1.0, 3),
-       "YG": (0.0, 2), "YH": (0.0, 3)}
+       "XG": (0.0, 2), "YG": (0.0, 2), "YH": (0.0, 3), "XM": (1.0, 3)}
 ZETA3 = 1.2020569031595942854
 
 
@@ -105,6 +107,7 @@ def exact_f64(eps: float, factor: float = 30.0) -> dict:
         g.update(bf.oneill_family(al, kind, N))
     out = kk_from_gcb(g, 1.0 + eps)
     out.update(g)
+    out.update(ax.m0_f64(al, N))
     return out
 
 
@@ -119,6 +122,9 @@ def exact_mp(eps: float, factor: float = 30.0, dps: int = DPS) -> dict:
             g.update(bm.oneill_family(a, kind, N, dps))
         out = kk_from_gcb(g, 1 + mp.mpf(eps))
         out.update(g)
+        m0 = ax.m0_mp(a, N, dps)
+        out.update(m0)
+        out["XM-1"] = m0["XM"] - 1       # far field: XM - 1 ~ (a/h)^3 keeps its digits
         return {k: float(v) for k, v in out.items()}
 
 
@@ -244,7 +250,7 @@ def near_basis(eps: np.ndarray, nterms: int) -> np.ndarray:
 #: 3.3: e.g. Y11A g3 = (2/375)(16 - 45l + 58l^2 - 45l^3 + 16l^4)(1+l)^-3 -> 64/375), and for XC
 #: Jeffery's -1/2 (fs 4.4)
 C1_LIMIT = {"XA": 1 / 21, "YA": 64 / 375, "YB": -43 / 125, "XC": -0.5, "YC": 66 / 125,
-            "YG": 221 / 250, "YH": 1 / 125}
+            "XG": -13 / 14, "YG": 221 / 250, "YH": 1 / 125, "XM": -83 / 35}
 FIT_WINDOW = (1e-4, 3e-2)    # near-contact fit: window and number of terms (c0, c1, 9 more)
 FIT_TERMS = 11
 
@@ -383,20 +389,23 @@ def two_sphere_comparison() -> list:
             s2 = -(f2b[idx[n + "11"]] - f2[idx[n + "11"]]) / math.log(r)
             sw = -(fwb[n] - fw[n]) / math.log(r)
             rows.append((eps, n, fw[n], f2[idx[n + "11"]], sw, s2))
-        for n in ("XG", "XM", "YM", "ZM"):
+        for n in APPROX:
             s2 = -(f2b[idx[n + "11"]] - f2[idx[n + "11"]]) / math.log(r)
             rows.append((eps, n, approx_sing(n, eps), f2[idx[n + "11"]], approx_slope(n, eps), s2))
     return rows
 
 
+APPROX = ("YM", "ZM")
+
+
 def approx_sing(name: str, eps: float) -> float:
     L = math.log(1.0 / eps)
-    return {"XG": 1.5 / eps - 1.2 * L, "XM": 0.6 / eps - 1.08 * L, "YM": 0.96 * L, "ZM": 0.0}[name]
+    return {"YM": 0.96 * L, "ZM": 0.0}[name]
 
 
 def approx_slope(name: str, eps: float) -> float:
     """-d f/d ln(eps) of the approximate singular forms."""
-    return {"XG": 1.5 / eps + 1.2, "XM": 0.6 / eps + 1.08, "YM": 0.96, "ZM": 0.0}[name]
+    return {"YM": 0.96, "ZM": 0.0}[name]
 
 
 def check_far_field() -> dict:
@@ -407,6 +416,7 @@ def check_far_field() -> dict:
         d = exact(h - 1.0)
         sb = swan_brady_scalars(h)
         out[h] = {n: abs(sb[n] - d[n]) / abs(d[n]) for n in EXACT}
+        out[h]["XM-1"] = abs((sb["XM"] - 1.0) - d["XM-1"]) / abs(d["XM-1"])
     return out
 
 
@@ -468,6 +478,15 @@ def main(argv=None) -> int:
         rec = max(rec, abs(d["YB_rot"] / d["YB"] - 1.0))
     log(f"  reciprocity: max |YB(rotation)/YB(translation) - 1| = {rec:.1e}")
     notes.append(f"reciprocity F*_r/T*_t=4/3: max rel {rec:.1e}")
+    recg = 0.0
+    for e in np.geomspace(1e-6, 1e3, 40):
+        d = exact(float(e))
+        recg = max(recg, abs(d["XG_t"] / d["XG"] - 1.0))
+    log(f"  XG: force of the strain problem vs stresslet (wall tractions) of the translation problem: "
+        f"max rel {recg:.1e}")
+    notes.append(f"XG force route (strain) vs wall-traction stresslet route (translation): max rel {recg:.1e}")
+    if rec > 1e-10 or recg > 1e-10:
+        raise SystemExit("reciprocity violated")
     ff = check_far_field()
     for h, dd in ff.items():
         log(f"  h/a = {h:g}: " + " ".join(f"{k} {v:.1e}" for k, v in dd.items()))
@@ -519,7 +538,10 @@ def main(argv=None) -> int:
     prov = (f"wallsd sphere-plane resistance table; generator tools/sphere_wall/generate.py; date "
             f"{datetime.date.today().isoformat()}; exact bipolar solutions: Brenner 1961 (XA), Jeffery 1915 "
             f"(XC), O'Neill 1964 (YA, YB), Dean & O'Neill 1963 as corrected by GCB 1967 I (YC, YB check), "
-            f"fixed sphere in shear fs 4.8 / GCB 1967 II + reciprocal theorem fs 5.1 (YG, YH); float64 "
+            f"fixed sphere in shear fs 4.8 / GCB 1967 II + reciprocal theorem fs 5.1 (YG, YH), "
+            f"Stimson-Jeffery 1926 / Brenner 1961 stream function for the m = 0 strain and translation "
+            f"(XG from the force, XM from the wall tractions; axisym.py); YM, ZM not tabulated "
+            f"(approximate, module docstring); float64 "
             f"cancellation-free forms for eps < {EPS_MP}, mpmath {DPS} digits (formulas as printed) above; "
             f"truncation 40+30/alpha; KK normalization, on-fluid sign, d from sphere to wall; "
             f"{len(br) - 1} Chebyshev panels (degree {DEG}) in u = ln(eps) on {EPS_RANGE}; "

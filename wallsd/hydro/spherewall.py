@@ -29,23 +29,28 @@ normal z; details in tools/sphere_wall/README.md)::
     XC = X^C (Jeffery 1915)             YC = -T*_r        (O'Neill 1964; Dean & O'Neill 1963; GCB 1967 I)
     YG = -(3/2)(h/a)(F*_t + F*_s) - T*_t     YH = (T*_s + T*_r)/2 + (3/4)(h/a) F*_r
                                              (F*_s, T*_s: sphere held fixed in shear, GCB 1967 II)
+    XG = F_z/(8 pi mu a^2 e),  XM = S_zz/((40/3) pi mu a^3 e)   (sphere fixed in the axisymmetric
+        strain E' = e diag(-1, -1, 2) about its centre, normal z; F on the sphere, S on the fluid;
+        Stimson & Jeffery 1926 / Brenner 1961 stream function, tools/sphere_wall/axisym.py)
 
 Exact and approximate functions
 -------------------------------
-* **Exact** (`EXACT` = XA YA YB XC YC YG YH): tabulated from the exact bipolar-coordinate
+* **Exact** (`EXACT` = XA YA YB XC YC XG YG YH XM): tabulated from the exact bipolar-coordinate
   solutions; measured accuracy better than 1e-11 relative everywhere in `GAP_RANGE`
-  (exact solutions ~3e-13, interpolation <= 2e-12; tools/sphere_wall/README.md).
-* **Approximate** (`APPROXIMATE` = XG XM YM ZM): no exact sphere-plane solution is available
-  for the stresslet of a sphere translating normal to the wall nor for a sphere held fixed in a
-  strain near it.  These entries are **only the leading near-contact singular terms** (the
-  lambda -> infinity limits of Jeffrey 1992's two-sphere lubrication forms, formulas.md 5.2)::
+  (exact solutions ~3e-13, interpolation <= 2e-12; tools/sphere_wall/README.md).  XG is
+  computed twice, from the force of the strain problem and from the wall-traction stresslet of
+  the translation problem (R_FE = R_SU^T): they agree to 9e-16.
+* **Approximate** (`APPROXIMATE` = YM ZM): the stresslet of a sphere held fixed in a strain
+  that is not axisymmetric about the wall normal (m = 1: E' = t n + n t; m = 2: E' in the wall
+  plane) has no exact solution in this package yet.  These entries are **only the leading
+  near-contact singular terms** (the lambda -> infinity limits of Jeffrey 1992's two-sphere
+  lubrication forms, formulas.md 5.2)::
 
-      XG = (3/2)/eps - (6/5) ln(1/eps)      XM = (3/5)/eps - (27/25) ln(1/eps)
       YM = (24/25) ln(1/eps)                ZM = 0   (no singular term)
 
   They are meant for a lubrication correction near contact only; they are **not** the full
-  functions (which tend to 0, 1, 1, 1 far from the wall), they have no O(1) constant, and for
-  eps >~ 1 they are meaningless (the logarithms change sign).  Callers must taper or cut
+  functions (which tend to 1 far from the wall), they have no O(1) constant, and for
+  eps >~ 1 they are meaningless (the logarithm changes sign).  Callers must taper or cut
   them off (e.g. `wallsd.wall_lubrication`).
 """
 from __future__ import annotations
@@ -71,17 +76,17 @@ __all__ = [
 #: Names of the returned functions, in the order of the last axis of `resistance_scalars`.
 FUNCTION_NAMES: tuple[str, ...] = ("XA", "YA", "YB", "XC", "YC", "XG", "YG", "YH", "XM", "YM", "ZM")
 #: Functions computed from exact sphere-plane solutions.
-EXACT: tuple[str, ...] = ("XA", "YA", "YB", "XC", "YC", "YG", "YH")
+EXACT: tuple[str, ...] = ("XA", "YA", "YB", "XC", "YC", "XG", "YG", "YH", "XM")
 #: Functions given only by their near-contact singular terms (see the module docstring).
-APPROXIMATE: tuple[str, ...] = ("XG", "XM", "YM", "ZM")
+APPROXIMATE: tuple[str, ...] = ("YM", "ZM")
 #: Supported scaled gaps eps = (h - a)/a (inclusive).
 GAP_RANGE: tuple[float, float] = (1e-6, 1e3)
 
 #: Singular terms of the approximate functions: (coefficient of 1/eps, of ln(1/eps)).
-_APPROX_SING = {"XG": (1.5, -1.2), "XM": (0.6, -1.08), "YM": (0.0, 0.96), "ZM": (0.0, 0.0)}
+_APPROX_SING = {"YM": (0.0, 0.96), "ZM": (0.0, 0.0)}
 
 _DATA_NAME = "sphere_wall_resistance.npz"
-_FORMAT_VERSION = 1
+_FORMAT_VERSION = 2
 _EXACT_POS = np.array([FUNCTION_NAMES.index(n) for n in EXACT], dtype=np.int64)
 _APPROX_POS = np.array([FUNCTION_NAMES.index(n) for n in APPROXIMATE], dtype=np.int64)
 _APPROX_A = np.array([_APPROX_SING[n][0] for n in APPROXIMATE])
@@ -100,7 +105,7 @@ class _Table:
         if names != EXACT:
             raise RuntimeError(f"{_DATA_NAME}: unexpected function order {names}, expected {EXACT}")
         self.breaks = np.ascontiguousarray(z["breaks"], dtype=np.float64)
-        self.coefs = np.ascontiguousarray(z["coefs"], dtype=np.float64)     # (panel, deg+1, 7)
+        self.coefs = np.ascontiguousarray(z["coefs"], dtype=np.float64)     # (panel, deg+1, 9)
         self.near = np.ascontiguousarray(z["near"], dtype=np.bool_)
         sing = np.asarray(z["sing"], dtype=np.float64)
         far = np.asarray(z["far"], dtype=np.float64)
@@ -206,10 +211,9 @@ def resistance_scalars(eps) -> np.ndarray:
     ndarray, shape ``eps.shape + (11,)``, float64
         ``XA YA YB XC YC XG YG YH XM YM ZM`` (order of `FUNCTION_NAMES`); tensor forms and sign
         convention in the module docstring (d from the sphere towards the wall; force, torque and
-        stresslet on the fluid).  XA, YA, YB, XC, YC, YG, YH are exact (relative error < 1e-11);
-        **XG, XM, YM, ZM are only the near-contact singular terms** ``(3/2)/eps - (6/5) ln(1/eps)``,
-        ``(3/5)/eps - (27/25) ln(1/eps)``, ``(24/25) ln(1/eps)`` and 0 -- approximate, for
-        lubrication corrections near contact, meaningless for eps >~ 1.
+        stresslet on the fluid).  XA, YA, YB, XC, YC, XG, YG, YH, XM are exact (relative error
+        < 1e-11); **YM, ZM are only the near-contact singular terms** ``(24/25) ln(1/eps)`` and
+        0 -- approximate, for lubrication corrections near contact, meaningless for eps >~ 1.
 
     Raises
     ------
@@ -246,10 +250,11 @@ def near_contact_expansion() -> dict:
     dict
         ``{name: (a, b, c0, c1)}`` for the 11 names of `FUNCTION_NAMES`.  For the exact
         functions a, b are the known analytic coefficients (Cox & Brenner 1967, GCB 1967,
-        formulas.md 4.3-4.7, 5.1) and c0, c1 were fitted by the generator to the exact solutions
-        on eps in [1e-6, 1e-2] (c0 stable to ~1e-10, e.g. XA 0.9712799, YA 0.9542937,
-        XC = zeta(3) with c1 = -1/2).  For XG, XM, YM, ZM (approximate) c0 = c1 = 0: only the
-        singular terms are known and that is what `resistance_scalars` returns.
+        formulas.md 4.3-4.7, 5.1, 5.2) and c0, c1 were fitted by the generator to the exact
+        solutions on eps in [1e-4, 3e-2] (c0 stable to ~2e-10, e.g. XA 0.9712799, YA 0.9542937,
+        XC = zeta(3) with c1 = -1/2, XG 0.4604695 with c1 = -13/14, XM 2.5316735 with
+        c1 = -83/35).  For YM, ZM (approximate) c0 = c1 = 0: only the singular terms are known
+        and that is what `resistance_scalars` returns.
     """
     tab = _table()
     out = {}
@@ -288,7 +293,8 @@ def gcb_functions(eps) -> dict:
     """
     e = _check_gaps(eps, "spherewall.gcb_functions")
     f = resistance_scalars(e)
-    XA, YA, YB, XC, YC, YG, YH = (f[..., FUNCTION_NAMES.index(n)] for n in EXACT)
+    XA, YA, YB, XC, YC, YG, YH = (f[..., FUNCTION_NAMES.index(n)]
+                                  for n in ("XA", "YA", "YB", "XC", "YC", "YG", "YH"))
     h = 1.0 + e
     out = {
         "lambda_B": XA,
