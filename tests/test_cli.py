@@ -256,3 +256,22 @@ def test_killed_run_leaves_a_readable_file_and_resumes(tmp_path):
         # same final state (bit-exact resume is tested in-process above; separate processes may
         # differ at round-off if the BLAS thread scheduling differs)
         assert np.allclose(a["frames/positions"][-1], b["frames/positions"][-1], rtol=0, atol=1e-12)
+
+
+def test_output_piped_into_a_closed_pipe_ends_quietly(tmp_path):
+    """`wallsd sweep ... --dry-run | head -1`: the reader closes the pipe early; wallsd stops
+    without a traceback (exit status 141, as a shell reports SIGPIPE). The listing (~150 kB) overfills the pipe
+    buffer (64 kB), so wallsd is still writing when the pipe closes."""
+    import subprocess
+    import sys
+
+    sweep = tmp_path / "s.toml"
+    sweep.write_text(f'seeds = {list(range(1, 401))}\n[cell]\nn = 9\nphi_area = 0.3\n'
+                     '[grid]\n"cell.phi_area" = [0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45]\n')
+    p = subprocess.Popen([sys.executable, "-m", "wallsd.cli", "sweep", str(sweep), "--dry-run"],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=tmp_path, bufsize=0)
+    p.stdout.read(10)
+    p.stdout.close()
+    err = p.stderr.read().decode()
+    assert p.wait(timeout=60) in (0, 141)
+    assert "Traceback" not in err and "BrokenPipe" not in err

@@ -22,6 +22,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import logging
+import os
 import sys
 import time
 from pathlib import Path
@@ -510,6 +511,9 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print("\nwallsd: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # the output was piped into e.g. `head`, which has closed it
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())  # no second error at exit
+        return 141
     except RunFailed as exc:
         print(f"wallsd: run failed: {exc}", file=sys.stderr)
         return 3
