@@ -15,7 +15,9 @@ What it does (details, sources and measured errors in README.md beside this file
    nodes of NPANEL panels in u = ln(eps), eps in [1e-6, 1e3]: float64 (``bipolar.py``,
    cancellation-free forms) for eps < EPS_MP, mpmath with the formulas as printed
    (``bipolar_mp.py``) for eps >= EPS_MP;
-2. converts them to the seven KK-normalized functions XA YA YB XC YC YG YH (sign convention
+   and the axisymmetric stream-function solutions (Stimson & Jeffery 1926 / Brenner 1961,
+   ``axisym.py``: normal translation and the axisymmetric strain);
+2. converts them to the nine KK-normalized functions XA YA YB XC YC XG YG YH XM (sign convention
    of J&O: on the fluid; d from the sphere to the wall; see the README for the mapping);
 3. stores per panel the Chebyshev coefficients of the smooth remainders
    ``g = f - a/eps - b ln(1/eps)`` (eps <= 1) or ``g = (f - f_inf) (1+eps)^p`` (eps >= 1);

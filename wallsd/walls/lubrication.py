@@ -30,8 +30,8 @@ solution is available: they are the one-wall far-field value (Blake image system
 `wallsd.blake`, projected onto the same basis) plus their near-contact singular terms (the
 lambda -> infinity limits of the two-sphere lubrication forms; ZM has none), switched off
 smoothly by ``(1 - eps)^2`` at ``eps = 1``. They enter only the stresslets of spheres held in a
-strain that is not axisymmetric about the wall normal (YM: the shear strain E_xy for the
-bottom wall; ZM: strains in the wall plane).
+strain that is not axisymmetric about the wall normal (for the walls y = const, YM: E_xy,
+E_yz; ZM: E_xx - E_zz, E_xz).
 
 The force of the gap acts on the wall: it is part of the spheres' force, torque and stresslet
 on the fluid, and enters the wall force through the reciprocal theorem
