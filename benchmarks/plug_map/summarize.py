@@ -10,7 +10,7 @@
 * ``--figure PATH``: plugness against phi_A, one panel per H/a, one line per repulsion, start and
   driving;
 * ``--force-toml PATH``: the set-force sweep at the stress of each matching set-velocity point
-  (H/a = 11.44, F0 = 1; shear_stress = mean wall stress = eta_wall dU/H with dU = 1).
+  (H/a = 11.44, F0 = 1, phi_A 0.5 / 0.6 / 0.7 / 0.75; shear_stress = mean wall stress = eta_wall dU/H with dU = 1).
 
 Usage::
 
@@ -158,7 +158,7 @@ def figure(pts, path):
 
 def force_toml(pts, path):
     """The set-force sweep at the wall stress of each set-velocity point with H = 11.44, F0 = 1,
-    phi_A in {0.5, 0.6, 0.7} (both starts)."""
+    phi_A in {0.5, 0.6, 0.7} (both starts) and 0.75 (random; the cluster start is the same there)."""
     lines = ["# Set force at the stress of the matching set-velocity run (issue 18): shear_stress = the",
              "# seed-averaged wall shear stress eta_wall dU / H of the point in out_h11 (dU = 1). Written by",
              "# python benchmarks/plug_map/summarize.py benchmarks/plug_map/out_h11 --force-toml <this file>",
@@ -168,8 +168,10 @@ def force_toml(pts, path):
              'far_field = "tabulated"', "dt = 0.5", "", "[execution]", "processes = 2", "skip = 100.0", ""]
     for p in sorted(pts, key=lambda p: (p["start"], p["phi"])):
         if not (p["H"] == 11.44 and p["repulsion"] == "F0 = 1" and p["driving"] == "set velocity"
-                and p["phi"] in (0.5, 0.6, 0.7) and p["eta_wall"]):
+                and p["phi"] in (0.5, 0.6, 0.7, 0.75) and p["eta_wall"]):
             continue
+        if p["phi"] >= 0.75 and p["start"] == "cluster":
+            continue  # at phi_A >= 0.75 the cluster start is the random start (same runs)
         stress = p["eta_wall"]["mean"] / p["H"]
         lines += ["[[points]]", f'"cell.n" = {p["N"]}', f'"cell.phi_area" = {p["phi"]}', f'"cell.height" = {p["H"]}',
                   f'"cell.start" = "{p["start"]}"', '"cell.repulsion" = [1.0, 227.0]',
