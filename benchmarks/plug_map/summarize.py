@@ -3,7 +3,8 @@
 * the map: per point (phi_A, H/a, N, repulsion, start, driving) the plug shear rate (middle-half
   shear rate over dU/H: 1 = Couette, 0 = plug) and the wall slips, mean +- standard error over
   the seeds of each run's block average after the sweep's skip (`wallsd sweep`'s summary.json);
-* the soak: steps (all; at phi_A >= 0.6 with the repulsion at tau = 227), failed members, datasets
+* the soak: steps (all; at phi_A >= 0.6 with the repulsion at tau = 227; cluster starts at
+  phi_A >= 0.75 are left out, they repeat the random runs), failed members, datasets
   with NaN, rejected steps (the run files' integrator counters), the smallest sphere-sphere and
   sphere-wall gaps (every frame, or 400 per run), wall-clock per strain unit (median; strain
   from the stored wall velocities, so set-force runs count their own strain);
@@ -46,12 +47,40 @@ def labels(params: dict) -> dict:
 
 
 def points(dirs):
-    out = []
+    """The map's points, each gathered over every sweep folder that ran it (e.g. seeds 1-3 in one
+    sweep and 4-6 in another; a seed run in two folders counts once, from the first folder
+    given): per quantity the mean over the seeds of each run's block average
+    and its standard error over the seeds (one seed: that run's block-average error). Cluster
+    starts at phi_A >= 0.75 are left out: there the cluster is the whole cell, the random start."""
+    groups = {}
     for d in dirs:
         s = json.loads((Path(d) / "summary.json").read_text())
-        for p in s["points"]:
-            out.append({**labels(p["params"]), "dir": str(d), **{k: p.get(k) for k in PLUG},
-                        "seeds": len(p["seeds"]), "members": len(p["members"]), "failed": len(p["failed"])})
+        for m in s.get("members", []):
+            lab = labels(m["params"])
+            if lab["start"] == "cluster" and lab["phi"] >= 0.75:
+                continue
+            key = (lab["phi"], lab["H"], lab["N"], lab["repulsion"], lab["start"], lab["driving"])
+            g = groups.setdefault(key, {**lab, "dirs": set(), "runs": [], "members": 0, "seen": set()})
+            if m["seed"] in g["seen"]:
+                continue  # the same run in an earlier folder (e.g. plug_map_small and map_h11): counted once
+            g["seen"].add(m["seed"])
+            g["dirs"].add(str(d))
+            g["members"] += 1
+            if m.get("status") != "failed" and m.get("stats"):
+                g["runs"].append(m["stats"])
+    out = []
+    for g in groups.values():
+        for q in PLUG:
+            vals = [r[q]["mean"] for r in g["runs"] if q in r and np.isfinite(r[q]["mean"])]
+            if not vals:
+                g[q] = None
+            elif len(vals) == 1:
+                g[q] = {"mean": vals[0], "error": next(r[q]["stderr"] for r in g["runs"] if q in r)}
+            else:
+                g[q] = {"mean": float(np.mean(vals)), "error": float(np.std(vals, ddof=1) / np.sqrt(len(vals)))}
+        g["seeds"] = len(g["runs"])
+        g["per_seed"] = [r["plug_shear_rate"]["mean"] for r in g["runs"] if "plug_shear_rate" in r]
+        out.append(g)
     return out
 
 
@@ -62,67 +91,100 @@ def fmt(v):
     return f"{v['mean']:.3f} +- {err:.3f}" if err is not None else f"{v['mean']:.3f}"
 
 
-def table(pts):
+def table(pts, per_seed=False):
     print("| phi_A | H / a | N | repulsion | start | driving | plug shear rate / (dU/H) | slip bottom / dU | "
-          "slip top / dU | eta_wall | seeds ok |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+          "slip top / dU | eta_wall | seeds ok |" + (" per seed |" if per_seed else ""))
+    print("|---|---|---|---|---|---|---|---|---|---|---|" + ("---|" if per_seed else ""))
     for p in sorted(pts, key=lambda p: (p["H"], p["driving"], p["repulsion"], p["start"], p["phi"])):
         print(f"| {p['phi']:g} | {p['H']:g} | {p['N']} | {p['repulsion']} | {p['start']} | {p['driving']} | "
               f"{fmt(p['plug_shear_rate'])} | {fmt(p['slip_bottom'])} | {fmt(p['slip_top'])} | "
-              f"{fmt(p['eta_wall'])} | {p['seeds']} of {p['members']} |")
+              f"{fmt(p['eta_wall'])} | {p['seeds']} of {p['members']} |"
+              + (f" {' '.join(f'{v:.2f}' for v in p['per_seed'])} |" if per_seed else ""))
+
+
+class _Soak:
+    """Counters of one group of runs."""
+
+    def __init__(self, name):
+        self.name = name
+        self.runs = self.steps = self.failed = self.nan = self.rejected = self.counted = 0
+        self.gap_pair = self.gap_wall = np.inf
+        self.per_strain = []
+        self.t_fail = []
+
+    def line(self):
+        if not self.runs:
+            return f"{self.name}: no runs"
+        ps = np.array(self.per_strain) if self.per_strain else np.array([np.nan])
+        fail = f" (ended at t = {min(self.t_fail):.3g} - {max(self.t_fail):.3g})" if self.t_fail else ""
+        return (f"{self.name}: {self.runs} runs, {self.steps} steps, failed {self.failed}{fail}, datasets with NaN "
+                f"{self.nan}, rejected steps {self.rejected} ({self.counted} runs with counters), smallest scaled "
+                f"gap sphere-sphere {self.gap_pair:.3g}, sphere-wall {self.gap_wall:.3g}, wall-clock per strain "
+                f"unit {np.median(ps):.3g} s (median; {ps.min():.3g} - {ps.max():.3g})")
 
 
 def soak(dirs):
-    steps = steps_06 = nan = rejected = with_counters = runs = 0
-    gmin_pair, gmin_wall = np.inf, np.inf
-    per_strain = []
-    failed = 0
+    """Soak figures for the runs with the repulsion at tau = 227 and phi_A >= 0.6 (the issue's soak),
+    for all runs with a repulsion, and for the runs without one."""
+    groups = {"soak (phi_A >= 0.6, tau = 227)": _Soak("soak (phi_A >= 0.6, tau = 227)"),
+              "repulsion": _Soak("all runs with a repulsion"), "none": _Soak("runs without repulsion")}
+    seen = set()
     for d in dirs:
         d = Path(d)
         s = json.loads((d / "summary.json").read_text())
-        failed += sum(len(p["failed"]) for p in s["points"])
-        wall_time = {m["name"]: m.get("wall_time") for m in s.get("members", [])}
-        params = {m["name"]: m["params"] for m in s.get("members", [])}
+        members = {m["name"]: m for m in s.get("members", [])}
         for f in sorted((d / "members").glob("*.h5")):
-            if f.stem not in params:
+            m = members.get(f.stem)
+            if m is None:
                 continue
-            lab = labels(params[f.stem])
-            runs += 1
+            lab = labels(m["params"])
+            if lab["start"] == "cluster" and lab["phi"] >= 0.75:
+                continue  # the same start (and run) as the random one: not an independent trajectory
+            ident = (lab["phi"], lab["H"], lab["repulsion"], lab["start"], lab["driving"], m["seed"])
+            if ident in seen:
+                continue  # the same run in an earlier folder
+            seen.add(ident)
+            mine = [groups["none"]] if lab["tau"] is None else [groups["repulsion"]]
+            if lab["tau"] == 227.0 and lab["phi"] >= 0.6:
+                mine.append(groups["soak (phi_A >= 0.6, tau = 227)"])
             with h5py.File(f, "r", locking=False) as h:
                 sc = json.loads(h.attrs["scene"])
                 g = h["frames"]
                 n_steps = int(g["step"][-1]) if len(g["step"]) else 0
-                steps += n_steps
-                if lab["phi"] >= 0.6 and lab["tau"] == 227.0:
-                    steps_06 += n_steps
-                if "run_stats" in h.attrs:
-                    st = json.loads(h.attrs["run_stats"])
-                    rejected += st.get("rejected_error", 0) + st.get("rejected_overlap", 0)
-                    with_counters += 1
+                st = json.loads(h.attrs["run_stats"]) if "run_stats" in h.attrs else None
+                nan = 0
                 for k in g:
                     if g[k].dtype.kind != "f" or k in PLUG or k in ("eta_stresslet", "N1", "N2", "shear_rate"):
                         continue  # ratios and fits may be NaN by definition (empty layer, dU = 0)
-                    if not np.all(np.isfinite(g[k][...])):
-                        nan += 1
+                    nan += not np.all(np.isfinite(g[k][...]))
                 a = np.array(sc["spheres"]["radii"], float)
                 H, L = float(sc["walls"]["height"]), float(sc["walls"]["period"])
                 x = g["positions"][...]
+                gp = gw = np.inf
                 for xt in x[:: max(1, len(x) // 400)]:
                     *_, xi = near_pairs(xt, a, 0.5, L)
                     if len(xi):
-                        gmin_pair = min(gmin_pair, float(xi.min()))
-                    gmin_wall = min(gmin_wall, float(np.min(np.minimum(xt[:, 1] - a, H - xt[:, 1] - a) / a)))
+                        gp = min(gp, float(xi.min()))
+                    gw = min(gw, float(np.min(np.minimum(xt[:, 1] - a, H - xt[:, 1] - a) / a)))
                 t = g["time"][...]
                 wv = g["wall_velocities"][...]
                 du = wv[:, 1, 0] - wv[:, 0, 0]
                 strain = float(np.sum(0.5 * (du[1:] + du[:-1]) * np.diff(t))) / H
-            wt = wall_time.get(f.stem)
-            if wt and strain > 0:
-                per_strain.append(wt / strain)
-    print(f"soak ({runs} runs): {steps} steps in all, {steps_06} at phi_A >= 0.6 with tau = 227; failed members "
-          f"{failed}; datasets with NaN {nan}; rejected steps {rejected} ({with_counters} runs with counters); "
-          f"smallest scaled gap sphere-sphere {gmin_pair:.3g}, sphere-wall {gmin_wall:.3g}; wall-clock per strain "
-          f"unit {np.median(per_strain):.3g} s (median; {min(per_strain):.3g} - {max(per_strain):.3g})")
+            for grp in mine:
+                grp.runs += 1
+                grp.steps += n_steps
+                grp.nan += nan
+                if m.get("status") == "failed":
+                    grp.failed += 1
+                    grp.t_fail.append(float(t[-1]))
+                if st is not None:
+                    grp.rejected += st.get("rejected_error", 0) + st.get("rejected_overlap", 0)
+                    grp.counted += 1
+                grp.gap_pair, grp.gap_wall = min(grp.gap_pair, gp), min(grp.gap_wall, gw)
+                if m.get("wall_time") and strain > 0 and m.get("status") != "failed":
+                    grp.per_strain.append(m["wall_time"] / strain)
+    for grp in groups.values():
+        print(grp.line())
 
 
 def figure(pts, path):
@@ -186,9 +248,10 @@ def main():
     ap.add_argument("--figure", help="write the phase-map figure here")
     ap.add_argument("--force-toml", help="write the set-force sweep file here")
     ap.add_argument("--no-soak", action="store_true", help="skip the soak figures (they read every run file)")
+    ap.add_argument("--per-seed", action="store_true", help="add each seed's plug shear rate to the table")
     args = ap.parse_args()
     pts = points(args.dirs)
-    table(pts)
+    table(pts, args.per_seed)
     print()
     if not args.no_soak:
         soak(args.dirs)
