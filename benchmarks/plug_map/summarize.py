@@ -205,8 +205,15 @@ def figure(pts, path):
             m = np.array([p["plug_shear_rate"]["mean"] for p in sel])
             e = np.array([p["plug_shear_rate"].get("error") or 0.0 for p in sel])
             ls = "-" if grp[1] == "random" else "--"
-            ax.errorbar(phi, m, yerr=e, marker=styles.get(grp[0], "x"), ls=ls if grp[2] == "set velocity" else ":",
-                        capsize=2, label=f"{grp[0]}, {grp[1]}, {grp[2]}")
+            line = ax.errorbar(phi, m, yerr=e, marker=styles.get(grp[0], "x"),
+                               ls=ls if grp[2] == "set velocity" else ":", capsize=2,
+                               label=f"{grp[0]}, {grp[1]}, {grp[2]}")
+            for x0, p in zip(phi, sel):  # each seed's own mean, small and faint
+                ax.plot([x0] * len(p["per_seed"]), p["per_seed"], ".", ms=3, alpha=0.5,
+                        color=line.lines[0].get_color())
+        if any(p["repulsion"] == "none" and p["H"] == H and p["seeds"] == 0 for p in pts):
+            ax.text(0.98, 0.55, "no repulsion: every run stops early\n(a pair gap reaches the floor 1e-10 a)",
+                    transform=ax.transAxes, ha="right", fontsize=7)
         ax.axhline(1.0, color="0.6", lw=0.8)
         ax.axhline(0.0, color="0.6", lw=0.8)
         ax.set_ylim(-0.1, 1.25)
