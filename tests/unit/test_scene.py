@@ -44,6 +44,18 @@ def test_valid_scene_roundtrip():
     assert sc2.to_dict() == sc.to_dict()
 
 
+@pytest.mark.parametrize("driving", [{"top_velocity": [1.0, 0.0, 0.0]}, {"shear_stress": 0.2},
+                                     {"program": {"kind": "reversal", "rate": 0.1, "strain": 0.5}}])
+def test_walls_roundtrip_for_every_driving(driving):
+    """to_dict -> from_dict gives the same scene for set velocity, set force and a program (a set
+    force scene once wrote its zero top velocity too, which from_dict then refused)."""
+    sc = Scene.from_dict(base(spheres={"positions": [[2.0, 3.0, 0.0], [6.0, 5.0, 0.0]], "radii": [1.0, 1.0]},
+                              walls={"height": 10.0, "period": 12.0, **driving}))
+    sc2 = Scene.from_dict(sc.to_dict())
+    assert sc2.to_dict() == sc.to_dict()
+    assert sc2.walls.shear_stress == sc.walls.shear_stress
+
+
 def test_optional_physics_off_by_default():
     sc = Scene.from_dict(base())
     assert sc.lubrication is None and sc.interparticle is None and sc.flow.is_zero

@@ -169,6 +169,8 @@ class Scene:
             if self.walls.program is not None:  # the program is the driving (the constant keys are refused with it)
                 for k in ("top_velocity", "bottom_velocity", "shear_stress"):
                     d["walls"].pop(k, None)
+            elif self.walls.shear_stress is not None:  # set force: the top wall's velocity is an output
+                d["walls"].pop("top_velocity", None)
         d["numerics"] = asdict(self.numerics)
         d["run"] = asdict(self.run)
         return d
