@@ -34,7 +34,8 @@ import os
 import sys
 import time
 
-import numpy as np
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")   # the dense m = 1 solves: threads only contend
+import numpy as np  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
@@ -44,6 +45,8 @@ sys.path.insert(0, ROOT)
 import axisym as ax  # noqa: E402
 import bipolar as bf  # noqa: E402
 import bipolar_mp as bm  # noqa: E402
+import m1_strain as m1  # noqa: E402
+from reference_values import BRENNER, GCB1, GCB2, SHAT, half_ulp  # noqa: E402
 from far_field import swan_brady_scalars  # noqa: E402
 
 # --------------------------------------------------------------------------------------
@@ -55,16 +58,17 @@ DPS = 40                 # mpmath digits
 N_NEAR = 7               # panels in u on [ln 1e-6, 0] (remainder after the singular terms)
 N_FAR = 4                # panels in u on [0, ln 1e3] (scaled far-field form)
 DEG = 16                 # Chebyshev degree per panel (Lobatto nodes)
-FORMAT_VERSION = 2
+FORMAT_VERSION = 3
 
-EXACT = ("XA", "YA", "YB", "XC", "YC", "XG", "YG", "YH", "XM")
+EXACT9 = ("XA", "YA", "YB", "XC", "YC", "XG", "YG", "YH", "XM")     # closed-form bipolar solutions
+EXACT = EXACT9 + ("YM",)                                            # + the dense m = 1 solution
 #: near contact f ~ a/eps + b ln(1/eps) + ...: (a, b) (fs 4.3, 4.4, 4.7, 5.1, 5.2)
 SING = {"XA": (1.0, 0.2), "YA": (0.0, 8 / 15), "YB": (0.0, -0.2), "XC": (0.0, 0.0),
         "YC": (0.0, 0.4), "XG": (1.5, -1.2), "YG": (0.0, 0.7), "YH": (0.0, -0.1),
-        "XM": (0.6, -1.08)}
+        "XM": (0.6, -1.08), "YM": (0.0, 0.96)}
 #: far field f ~ f_inf + O((a/h)^p): (f_inf, p)
 FAR = {"XA": (1.0, 1), "YA": (1.0, 1), "YB": (0.0, 4), "XC": (1.0, 3), "YC": (1.0, 3),
-       "XG": (0.0, 2), "YG": (0.0, 2), "YH": (0.0, 3), "XM": (1.0, 3)}
+       "XG": (0.0, 2), "YG": (0.0, 2), "YH": (0.0, 3), "XM": (1.0, 3), "YM": (1.0, 3)}
 ZETA3 = 1.2020569031595942854
 
 
@@ -130,8 +134,45 @@ def exact_mp(eps: float, factor: float = 30.0, dps: int = DPS) -> dict:
         return {k: float(v) for k, v in out.items()}
 
 
-def exact(eps: float) -> dict:
+_YM_CACHE: dict = {}
+_YM_FIT: list = []
+
+
+def ym_dense(eps: float) -> dict:
+    if eps not in _YM_CACHE:
+        _YM_CACHE[eps] = m1.m1_dense(eps)
+    return _YM_CACHE[eps]
+
+
+def ym_fit_nodes() -> np.ndarray:
+    """The table's Lobatto nodes in the near-contact fit window of YM (panels 4 and 5)."""
+    br, t = breakpoints(), lobatto(DEG)
+    nodes = {math.exp(lo + 0.5 * (hi - lo) * (tj + 1)) for lo, hi in zip(br[:-1], br[1:]) for tj in t}
+    lo, hi = m1.FIT_WINDOW
+    return np.array(sorted(e for e in nodes if lo <= e <= hi))
+
+
+def ym_near() -> np.ndarray:
+    """Near-contact coefficients of YM (c0, c1, ...), fitted once to the dense solutions."""
+    if not _YM_FIT:
+        nodes = ym_fit_nodes()
+        _YM_FIT.append(m1.fit(nodes, [ym_dense(e)["YM"] for e in nodes], m1.YM_LOG, FIT_TERMS))
+    return _YM_FIT[0]
+
+
+def exact9(eps: float) -> dict:
     return exact_mp(eps) if eps >= EPS_MP else exact_f64(eps)
+
+
+def exact(eps: float) -> dict:
+    out = exact9(eps)
+    if eps >= m1.EPS_DENSE:
+        d = ym_dense(eps)
+        out.update(YM=d["YM"], YG_force=d["YG_force"], YH_torque=d["YH_torque"])
+        out["YM-1"] = d["YM-1"]
+    else:
+        out["YM"] = float(m1.evaluate(ym_near(), eps, m1.YM_LOG))
+    return out
 
 
 def exact_vec(eps: float) -> np.ndarray:
@@ -259,12 +300,12 @@ FIT_TERMS = 11
 
 def fit_near(window=FIT_WINDOW, nterms=FIT_TERMS, npts=80):
     eps = np.geomspace(*window, npts)
-    F = np.array([exact_vec(e) for e in eps])
+    F = np.array([[exact_f64(e)[k] for k in EXACT9] for e in eps])
     A = near_basis(eps, nterms)
     sc = np.abs(A).max(axis=0)
-    out = np.zeros((len(EXACT), nterms))
-    res = np.zeros(len(EXACT))
-    for i, n in enumerate(EXACT):
+    out = np.zeros((len(EXACT9), nterms))
+    res = np.zeros(len(EXACT9))
+    for i, n in enumerate(EXACT9):
         a, b = SING[n]
         y = F[:, i] - a / eps - b * np.log(1.0 / eps)
         co, *_ = np.linalg.lstsq(A / sc, y, rcond=None)
@@ -274,46 +315,11 @@ def fit_near(window=FIT_WINDOW, nterms=FIT_TERMS, npts=80):
 
 
 # --------------------------------------------------------------------------------------
-# published / formula-sheet reference numbers (fs = the project formula sheet, design/formulas.md)
-# --------------------------------------------------------------------------------------
-#: GCB 1967 I Tables 1 and 2 (fs 4.7): alpha, F*_t, T*_t, F*_r, T*_r as printed
-GCB1 = [
-    (3.0, "-1.0591", "8.7744e-6", "1.1699e-5", "-1.0003"),
-    (2.0, "-1.1738", "4.2160e-4", "5.6214e-4", "-1.0059"),
-    (1.5, "-1.3079", "2.6423e-3", "3.5231e-3", "-1.0250"),
-    (1.0, "-1.5675", "1.4649e-2", "1.9532e-2", "-1.0998"),
-    (0.5, "-2.1515", "7.3718e-2", "9.8291e-2", "-1.3877"),
-    (0.3, "-2.6475", "1.4552e-1", "1.9403e-1", "-1.6996"),
-    (0.1, "-3.7863", "3.4187e-1", "4.5582e-1", "-2.5056"),
-    (0.08, "-4.0223", "3.8494e-1", "5.1326e-1", "-2.6793"),
-]
-#: Brenner 1961 Table 1 (fs 4.2): alpha, lambda (his alpha = 2 entry is off by 1.1e-5)
-BRENNER = [(0.5, "9.2517663"), (1.0, "3.0360641"), (1.5, "1.8374749"), (2.0, "1.4128629"),
-           (2.5, "1.2219882"), (3.0, "1.1252465")]
-#: fs 4.8 derived GCB II table: alpha, F*_s, T*_s
-GCB2 = [(3.0, "1.058738", "0.999826"), (2.0, "1.167112", "0.997100"), (1.5, "1.277957", "0.990123"),
-        (1.0, "1.439149", "0.974226"), (0.5, "1.615913", "0.953726"), (0.3, "1.668104", "0.947688"),
-        (0.1, "1.696882", "0.944409"), (0.01, "1.700581", "0.943991")]
-#: fs 5.1 table: alpha, Shat_t, Shat_r (printed with h/a = cosh(alpha) rounded: 10.0677, 3.7622,
-#: 1.5431, 1.1276, 1.005004, 1.00125; the values belong to the exact alpha)
-SHAT = [(3.0, "0.004864", "0.000152"), (2.0, "0.037382", "0.002826"),
-        (1.0, "0.282341", "0.040184"), (0.5, "0.832169", "0.133839"),
-        (0.1, "2.80793", "0.437028"), (0.05, "3.76100", "0.575064")]
-
-
-def half_ulp(v: str) -> float:
-    mant = v.lower().split("e")[0]
-    dec = len(mant.split(".")[1]) if "." in mant else 0
-    ex = int(v.lower().split("e")[1]) if "e" in v.lower() else 0
-    return 0.5 * 10.0 ** (ex - dec)
-
-
-# --------------------------------------------------------------------------------------
 # checks
 # --------------------------------------------------------------------------------------
 def check_f64_vs_mp(quick: bool) -> tuple[float, float]:
     """float64 (rewritten) vs mpmath (as printed) for the GCB functions and the KK functions."""
-    keys = ("lamB", "XCpl", "Ft", "Tt", "Fr", "Tr", "Fs", "Ts") + EXACT
+    keys = ("lamB", "XCpl", "Ft", "Tt", "Fr", "Tr", "Fs", "Ts") + EXACT9
     worst = 0.0
     eps_list = list(np.geomspace(1e-3, 2.0, 10))
     if not quick:
@@ -338,7 +344,7 @@ def check_published(report: list) -> dict:
     out = {}
     w = 0.0
     for al, *vals in GCB1:
-        d = exact(eps_of(al))
+        d = exact9(eps_of(al))
         for key, v in zip(("Ft", "Tt", "Fr", "Tr"), vals):
             dev = abs(d[key] - float(v)) / half_ulp(v)
             if (al, key) == (3.0, "Tt"):
@@ -350,7 +356,7 @@ def check_published(report: list) -> dict:
     out["gcb1_halfulp"] = w
     w = 0.0
     for al, v in BRENNER:
-        lam = exact(eps_of(al))["lamB"]
+        lam = exact9(eps_of(al))["lamB"]
         if al == 2.0:
             out["brenner_alpha2"] = lam - float(v)
             continue
@@ -358,12 +364,12 @@ def check_published(report: list) -> dict:
     out["brenner_rel"] = w
     w = 0.0
     for al, fs, ts in GCB2:
-        d = exact(eps_of(al))
+        d = exact9(eps_of(al))
         w = max(w, abs(d["Fs"] - float(fs)) / half_ulp(fs), abs(d["Ts"] - float(ts)) / half_ulp(ts))
     out["gcb2_halfulp"] = w
     w = 0.0
     for al, st, sr in SHAT:
-        d = exact(eps_of(al))
+        d = exact9(eps_of(al))
         dev = max(abs(d["YG"] - float(st)) / half_ulp(st), abs(-d["YH"] - float(sr)) / half_ulp(sr))
         if al == 0.05:
             out["shat_alpha005"] = (d["YG"], -d["YH"])
@@ -397,17 +403,17 @@ def two_sphere_comparison() -> list:
     return rows
 
 
-APPROX = ("YM", "ZM")
+APPROX = ("ZM",)
 
 
 def approx_sing(name: str, eps: float) -> float:
     L = math.log(1.0 / eps)
-    return {"YM": 0.96 * L, "ZM": 0.0}[name]
+    return {"ZM": 0.0 * L}[name]
 
 
 def approx_slope(name: str, eps: float) -> float:
     """-d f/d ln(eps) of the approximate singular forms."""
-    return {"YM": 0.96, "ZM": 0.0}[name]
+    return {"ZM": 0.0}[name]
 
 
 def check_far_field() -> dict:
@@ -419,6 +425,7 @@ def check_far_field() -> dict:
         sb = swan_brady_scalars(h)
         out[h] = {n: abs(sb[n] - d[n]) / abs(d[n]) for n in EXACT}
         out[h]["XM-1"] = abs((sb["XM"] - 1.0) - d["XM-1"]) / abs(d["XM-1"])
+        out[h]["YM-1"] = abs((sb["YM"] - 1.0) - d["YM-1"]) / abs(d["YM-1"])
     return out
 
 
@@ -427,7 +434,7 @@ def check_free_sphere() -> list:
     rows = []
     for al in (3.0, 1.0):           # h/a = 10.0677, 1.5431
         h = 1.0 + eps_of(al)
-        d = exact(eps_of(al))
+        d = exact9(eps_of(al))
         # 6 (U Ft + Om Fr) + 6 h Fs = 0 ; 8 (U Tt + Om Tr) + 4 Ts = 0   (gamma = a = 1)
         M = np.array([[d["Ft"], d["Fr"]], [2 * d["Tt"], 2 * d["Tr"]]])
         U, Om = np.linalg.solve(M, [-h * d["Fs"], -d["Ts"]])
@@ -476,13 +483,13 @@ def main(argv=None) -> int:
     log("reciprocity F*_r / T*_t = 4/3, far field (Swan & Brady inverse), free sphere ...")
     rec = 0.0
     for e in np.geomspace(1e-6, 1e3, 40):
-        d = exact(float(e))
+        d = exact9(float(e))
         rec = max(rec, abs(d["YB_rot"] / d["YB"] - 1.0))
     log(f"  reciprocity: max |YB(rotation)/YB(translation) - 1| = {rec:.1e}")
     notes.append(f"reciprocity F*_r/T*_t=4/3: max rel {rec:.1e}")
     recg = 0.0
     for e in np.geomspace(1e-6, 1e3, 40):
-        d = exact(float(e))
+        d = exact9(float(e))
         recg = max(recg, abs(d["XG_t"] / d["XG"] - 1.0))
     log(f"  XG: force of the strain problem vs stresslet (wall tractions) of the translation problem: "
         f"max rel {recg:.1e}")
@@ -505,8 +512,8 @@ def main(argv=None) -> int:
     near_c, near_res = fit_near()
     alt, _ = fit_near(window=(1e-6, 1e-2), nterms=9)
     dc0 = np.abs(near_c[:, 0] - alt[:, 0])
-    dc1 = np.array([abs(near_c[i, 1] - C1_LIMIT[n]) for i, n in enumerate(EXACT)])
-    for i, n in enumerate(EXACT):
+    dc1 = np.array([abs(near_c[i, 1] - C1_LIMIT[n]) for i, n in enumerate(EXACT9)])
+    for i, n in enumerate(EXACT9):
         log(f"  {n}: c0 = {near_c[i, 0]: .9f} (+-{dc0[i]:.0e}), c1 (eps L) = {near_c[i, 1]: .8f} "
             f"(two-sphere limit {C1_LIMIT[n]:.8f}), fit residual {near_res[i]:.1e}")
     notes.append("near-contact constants c0 (XA YA YB XC YC YG YH): "
@@ -515,6 +522,12 @@ def main(argv=None) -> int:
                  f"limits of the two-sphere g3: max abs {dc1.max():.0e}")
     if dc1.max() > 1e-6 or dc0.max() > 1e-8:
         raise SystemExit("near-contact expansion inconsistent")
+    log("YM (dense m = 1 solution, m1_field.py) ...")
+    ym = m1.checks(ym_fit_nodes(), ym_near(), ym_dense, exact9)
+    for line in ym["lines"]:
+        log("  " + line)
+    notes.append("YM: " + "; ".join(ym["lines"]))
+    near_c = np.vstack((near_c, ym_near()[None, :]))
 
     log("table ...")
     br, coefs, near, nodes = build_table()
@@ -529,7 +542,7 @@ def main(argv=None) -> int:
             interp = np.maximum(interp, np.abs(table_eval(br, coefs, near, e) - f) / np.abs(f))
     log("  interpolation, max rel error at random points: " + " ".join(
         f"{n} {v:.1e}" for n, v in zip(EXACT, interp)))
-    notes.append("interpolation max rel error (XA YA YB XC YC YG YH): "
+    notes.append("interpolation max rel error (" + " ".join(EXACT) + "): "
                  + " ".join(f"{v:.1e}" for v in interp))
     if interp.max() > 1e-9:
         raise SystemExit("interpolation error too large")
@@ -542,8 +555,10 @@ def main(argv=None) -> int:
             f"(XC), O'Neill 1964 (YA, YB), Dean & O'Neill 1963 as corrected by GCB 1967 I (YC, YB check), "
             f"fixed sphere in shear fs 4.8 / GCB 1967 II + reciprocal theorem fs 5.1 (YG, YH), "
             f"Stimson-Jeffery 1926 / Brenner 1961 stream function for the m = 0 strain and translation "
-            f"(XG from the force, XM from the wall tractions; axisym.py); YM, ZM not tabulated "
-            f"(approximate, module docstring); float64 "
+            f"(XG from the force, XM from the wall tractions; axisym.py); YM from a dense "
+            f"Papkovich-Neuber solution in bipolar harmonics (m1_field.py, stresslet by quadrature of "
+            f"the sphere tractions) for eps >= {m1.EPS_DENSE:g} and its fitted near-contact expansion "
+            f"below (m1_strain.py); ZM not tabulated (approximate, module docstring); float64 "
             f"cancellation-free forms for eps < {EPS_MP}, mpmath {DPS} digits (formulas as printed) above; "
             f"truncation 40+30/alpha; KK normalization, on-fluid sign, d from sphere to wall; "
             f"{len(br) - 1} Chebyshev panels (degree {DEG}) in u = ln(eps) on {EPS_RANGE}; "

@@ -32,26 +32,33 @@ normal z; details in tools/sphere_wall/README.md)::
     XG = F_z/(8 pi mu a^2 e),  XM = S_zz/((40/3) pi mu a^3 e)   (sphere fixed in the axisymmetric
         strain E' = e diag(-1, -1, 2) about its centre, normal z; F on the sphere, S on the fluid;
         Stimson & Jeffery 1926 / Brenner 1961 stream function, tools/sphere_wall/axisym.py)
+    YM = S_xz/((20/3) pi mu a^3 e)      (sphere fixed, its surface moving with the strain
+        E' = e (e_x e_z + e_z e_x) about its centre, wall at rest; S on the fluid, including the
+        -mu (u n + n u) surface term; Papkovich-Neuber solution in bipolar harmonics,
+        tools/sphere_wall/m1_field.py)
 
 Exact and approximate functions
 -------------------------------
-* **Exact** (`EXACT` = XA YA YB XC YC XG YG YH XM): tabulated from the exact bipolar-coordinate
+* **Exact** (`EXACT` = XA YA YB XC YC XG YG YH XM YM): tabulated from the exact bipolar-coordinate
   solutions; measured accuracy better than 1e-11 relative everywhere in `GAP_RANGE`
   (exact solutions ~3e-13, interpolation <= 2e-12; tools/sphere_wall/README.md).  XG is
   computed twice, from the force of the strain problem and from the wall-traction stresslet of
-  the translation problem (R_FE = R_SU^T): they agree to 9e-16.
-* **Approximate** (`APPROXIMATE` = YM ZM): the stresslet of a sphere held fixed in a strain
-  that is not axisymmetric about the wall normal (m = 1: E' = t n + n t; m = 2: E' in the wall
-  plane) has no exact solution in this package yet.  These entries are **only the leading
-  near-contact singular terms** (the lambda -> infinity limits of Jeffrey 1992's two-sphere
-  lubrication forms, formulas.md 5.2)::
+  the translation problem (R_FE = R_SU^T): they agree to 9e-16.  YM (the m = 1 strain,
+  E' = t n + n t) comes from a dense bipolar-harmonic solution for eps >= 2.6e-3 (force and
+  torque of that solution = the exact YG, YH to 7e-11; truncation 2e-12) and, below, from its
+  near-contact expansion ``(24/25) L - 0.616767465 + 1.8912 eps L + ...`` fitted to it (the
+  fit reproduces a direct solution at eps = 1e-3 to 5e-12; its eps L coefficient is Jeffrey
+  1992's lambda -> infinity limit 1182/625).
+* **Approximate** (`APPROXIMATE` = ZM): the stresslet of a sphere held fixed in a strain in
+  the wall plane (m = 2) has no exact solution in this package yet.  ZM is **only the leading
+  near-contact singular term** of Jeffrey 1992's two-sphere form in the lambda -> infinity
+  limit (formulas.md 5.2), which is zero::
 
-      YM = (24/25) ln(1/eps)                ZM = 0   (no singular term)
+      ZM = 0   (no singular term)
 
-  They are meant for a lubrication correction near contact only; they are **not** the full
-  functions (which tend to 1 far from the wall), they have no O(1) constant, and for
-  eps >~ 1 they are meaningless (the logarithm changes sign).  Callers must taper or cut
-  them off (e.g. `wallsd.wall_lubrication`).
+  It is meant for a lubrication correction near contact only; it is **not** the full
+  function (which tends to 1 far from the wall and to a finite constant at contact).
+  Callers must taper or cut it off (e.g. `wallsd.wall_lubrication`).
 """
 from __future__ import annotations
 
@@ -76,17 +83,17 @@ __all__ = [
 #: Names of the returned functions, in the order of the last axis of `resistance_scalars`.
 FUNCTION_NAMES: tuple[str, ...] = ("XA", "YA", "YB", "XC", "YC", "XG", "YG", "YH", "XM", "YM", "ZM")
 #: Functions computed from exact sphere-plane solutions.
-EXACT: tuple[str, ...] = ("XA", "YA", "YB", "XC", "YC", "XG", "YG", "YH", "XM")
+EXACT: tuple[str, ...] = ("XA", "YA", "YB", "XC", "YC", "XG", "YG", "YH", "XM", "YM")
 #: Functions given only by their near-contact singular terms (see the module docstring).
-APPROXIMATE: tuple[str, ...] = ("YM", "ZM")
+APPROXIMATE: tuple[str, ...] = ("ZM",)
 #: Supported scaled gaps eps = (h - a)/a (inclusive).
 GAP_RANGE: tuple[float, float] = (1e-6, 1e3)
 
 #: Singular terms of the approximate functions: (coefficient of 1/eps, of ln(1/eps)).
-_APPROX_SING = {"YM": (0.0, 0.96), "ZM": (0.0, 0.0)}
+_APPROX_SING = {"ZM": (0.0, 0.0)}
 
 _DATA_NAME = "sphere_wall_resistance.npz"
-_FORMAT_VERSION = 2
+_FORMAT_VERSION = 3
 _EXACT_POS = np.array([FUNCTION_NAMES.index(n) for n in EXACT], dtype=np.int64)
 _APPROX_POS = np.array([FUNCTION_NAMES.index(n) for n in APPROXIMATE], dtype=np.int64)
 _APPROX_A = np.array([_APPROX_SING[n][0] for n in APPROXIMATE])
@@ -105,7 +112,7 @@ class _Table:
         if names != EXACT:
             raise RuntimeError(f"{_DATA_NAME}: unexpected function order {names}, expected {EXACT}")
         self.breaks = np.ascontiguousarray(z["breaks"], dtype=np.float64)
-        self.coefs = np.ascontiguousarray(z["coefs"], dtype=np.float64)     # (panel, deg+1, 9)
+        self.coefs = np.ascontiguousarray(z["coefs"], dtype=np.float64)     # (panel, deg+1, 10)
         self.near = np.ascontiguousarray(z["near"], dtype=np.bool_)
         sing = np.asarray(z["sing"], dtype=np.float64)
         far = np.asarray(z["far"], dtype=np.float64)
@@ -211,9 +218,9 @@ def resistance_scalars(eps) -> np.ndarray:
     ndarray, shape ``eps.shape + (11,)``, float64
         ``XA YA YB XC YC XG YG YH XM YM ZM`` (order of `FUNCTION_NAMES`); tensor forms and sign
         convention in the module docstring (d from the sphere towards the wall; force, torque and
-        stresslet on the fluid).  XA, YA, YB, XC, YC, XG, YG, YH, XM are exact (relative error
-        < 1e-11); **YM, ZM are only the near-contact singular terms** ``(24/25) ln(1/eps)`` and
-        0 -- approximate, for lubrication corrections near contact, meaningless for eps >~ 1.
+        stresslet on the fluid).  XA, YA, YB, XC, YC, XG, YG, YH, XM, YM are exact (relative
+        error < 1e-11); **ZM is only the near-contact singular term, 0** -- approximate, for
+        lubrication corrections near contact.
 
     Raises
     ------
@@ -253,8 +260,9 @@ def near_contact_expansion() -> dict:
         formulas.md 4.3-4.7, 5.1, 5.2) and c0, c1 were fitted by the generator to the exact
         solutions on eps in [1e-4, 3e-2] (c0 stable to ~2e-10, e.g. XA 0.9712799, YA 0.9542937,
         XC = zeta(3) with c1 = -1/2, XG 0.4604695 with c1 = -13/14, XM 2.5316735 with
-        c1 = -83/35).  For YM, ZM (approximate) c0 = c1 = 0: only the singular terms are known
-        and that is what `resistance_scalars` returns.
+        c1 = -83/35); YM's were fitted to the dense m = 1 solution on eps in [2.6e-3, 0.15]
+        (c0 = -0.616767465, c1 = 1.8912 = 1182/625).  For ZM (approximate) c0 = c1 = 0: only the
+        singular terms are known and that is what `resistance_scalars` returns.
     """
     tab = _table()
     out = {}
