@@ -65,10 +65,9 @@ def test_lone_sphere_near_wall_stresslets_in_every_mode(eps):
     """The near-wall stresslet of a lone sphere through the engine (grand resistance of a scene,
     within half the wall cutoff) in each mode: normal translation (XG, also read as the normal
     force from the axisymmetric strain, R_FE = R_SU^T), and the three strain modes m = 0, 1, 2
-    (XM, YM, ZM). XG, XM and YM equal the exact table (`wallsd.hydro.spherewall.resistance_scalars`,
+    (XM, YM, ZM). All equal the exact table (`wallsd.hydro.spherewall.resistance_scalars`,
     validated in tests/validation/test_sphere_wall_axisymmetric.py and test_sphere_wall_ym.py)
-    to 1e-9; ZM, still approximate, equals the engine's documented stand-in (one-wall far field
-    + tapered singular term, `plane_resistance_scalars`)."""
+    to 1e-9."""
     from wallsd._kernels.mobility import _basis
     from wallsd.hydro.spherewall import resistance_scalars
     from wallsd.walls.lubrication import plane_resistance_scalars
@@ -92,13 +91,15 @@ def test_lone_sphere_near_wall_stresslets_in_every_mode(eps):
         val = np.sum(S * E) / (20.0 / 3.0 * np.pi * np.sum(E * E))
         # the stresslet is along the mode: no leakage into the other modes
         assert np.abs(S - val * 20.0 / 3.0 * np.pi * E).max() <= 1e-9 * abs(val) * 20
-        ref = table[NAMES.index(name)] if name in ("XM", "YM") else engine_approx[NAMES.index(name)]
+        ref = table[NAMES.index(name)]
+        assert engine_approx[NAMES.index(name)] == pytest.approx(ref, rel=1e-12)
         assert val == pytest.approx(ref, rel=1e-9), (name, val, ref)
     # XM is the full function, not its singular terms (constant 2.53 near contact, -> 1 far away)
     L = np.log(1 / e)
     assert abs(table[NAMES.index("XM")] - (0.6 / e - 1.08 * L)) > 0.4
-    # YM likewise (constant -0.617 near contact, -> 1 far away)
+    # YM, ZM likewise (YM - (24/25) L -> -0.617 near contact; ZM -> 1.3; both -> 1 far away)
     assert abs(table[NAMES.index("YM")] - 0.96 * L) > 0.1
+    assert table[NAMES.index("ZM")] > 1.0
 
 
 def test_no_jump_where_the_wall_correction_ends():

@@ -130,8 +130,8 @@ def swan_brady_parallel(h):
 # ----------------------------------------------------------------------------------------
 def test_names_shapes_and_range():
     assert FUNCTION_NAMES == ("XA", "YA", "YB", "XC", "YC", "XG", "YG", "YH", "XM", "YM", "ZM")
-    assert EXACT == ("XA", "YA", "YB", "XC", "YC", "XG", "YG", "YH", "XM", "YM")
-    assert APPROXIMATE == ("ZM",)
+    assert EXACT == FUNCTION_NAMES
+    assert APPROXIMATE == ()
     assert set(APPROXIMATE) | set(EXACT) == set(FUNCTION_NAMES)
     assert GAP_RANGE == (1e-6, 1e3)
     assert resistance_scalars(0.1).shape == (11,)
@@ -143,17 +143,17 @@ def test_names_shapes_and_range():
     assert "Brenner 1961" in table_provenance() and "interpolation" in table_provenance()
 
 
-def test_approximate_functions_are_the_singular_terms():
-    """ZM is exactly the lambda -> infinity singular term, zero (fs 5.2); XG, XM and YM are not
-    any more (exact since table formats 2 and 3; tests/validation/test_sphere_wall_axisymmetric.py,
-    tests/validation/test_sphere_wall_ym.py)."""
+def test_former_stand_ins_are_full_functions():
+    """XG, XM, YM, ZM were once only the lambda -> infinity singular terms (fs 5.2); they are
+    the full functions since table formats 2 and 3 (tests/validation/test_sphere_wall_axisymmetric.py,
+    tests/validation/test_sphere_wall_ym.py): they differ from those terms by O(1)."""
     eps = np.array([1e-6, 1e-3, 0.2, 5.0])
     L = np.log(1 / eps)
     f = resistance_scalars(eps)
     assert not np.allclose(f[:, IDX["YM"]], 0.96 * L, rtol=1e-3)
     assert not np.allclose(f[:, IDX["XG"]], 1.5 / eps - 1.2 * L, rtol=1e-3)
     assert not np.allclose(f[:, IDX["XM"]], 0.6 / eps - 1.08 * L, rtol=1e-3)
-    assert np.all(f[:, IDX["ZM"]] == 0.0)
+    assert np.all(f[:, IDX["ZM"]] > 1.0)
 
 
 @pytest.mark.parametrize("bad,match", [
@@ -542,7 +542,7 @@ def test_smooth_on_a_dense_grid():
     L = np.log(1 / eps)
     sing = {"XA": 1 / eps + 0.2 * L, "YA": 8 / 15 * L, "YB": -0.2 * L, "XC": 0 * L, "YC": 0.4 * L,
             "XG": 1.5 / eps - 1.2 * L, "YG": 0.7 * L, "YH": -0.1 * L, "XM": 0.6 / eps - 1.08 * L,
-            "YM": 0.96 * L}
+            "YM": 0.96 * L, "ZM": 0 * L}
     near = eps < 1.0
     for name, s in sing.items():
         d4 = np.diff((f[:, IDX[name]] - s)[near], 4)

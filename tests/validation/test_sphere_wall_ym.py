@@ -1,4 +1,4 @@
-"""YM of `wallsd.hydro.spherewall` (exact since table format 3) against a separate computation.
+"""YM and ZM of `wallsd.hydro.spherewall` (exact since table format 3) against a separate computation.
 
 YM is the stresslet of a sphere held fixed next to a plane wall whose surface moves with the
 strain E'.(x - x_c), E' = t n + n t (t parallel to the wall, n its normal; wall at rest, fluid
@@ -18,6 +18,12 @@ by a **different route**:
   numerically for the translation and rotation problems too, whose S_xz are -4 pi YG and
   8 pi YH).  With F_x = -8 pi YG, L_y = 16 pi YH for the strain problem (R_FE = R_SU^T),
   S_xz = (20/3) pi YM follows from the measured D.
+
+ZM (the m = 2 strain E' = e_x e_x - e_y e_y in the wall plane): the same field construction at
+order 2 and the stresslet from the **wall shear stress** (`_Field.wall_moment`): the symmetric
+traceless first moment of the tractions is conserved between sphere and wall, and the m = 2 far
+field (~ r^-3) carries none of it, so S_xx = int_wall x sigma_xz dS (the generator integrates the
+sphere tractions instead).
 
 Independent of the generator's code (velocity field, gradients, stresslet route); not
 independent of the idea (bipolar harmonics, Papkovich-Neuber).  Near contact (eps < 2.6e-3)
@@ -47,7 +53,8 @@ def _one_thread():
 class _Field:
     """m = 1 Stokes flows between the sphere xi = alpha and the wall xi = 0 (a = mu = 1)."""
 
-    def __init__(self, eps, N=None):
+    def __init__(self, eps, N=None, order=1):
+        self.order = order
         self.al = 2 * math.asinh(math.sqrt(eps / 2))
         self.c, self.h = math.sinh(self.al), 1.0 + eps
         self.N = N or int(20 + (20 if eps < 0.01 else 30) / self.al)
@@ -67,17 +74,18 @@ class _Field:
         xz, ez, xr, er = fp.real, -fp.imag, -fp.imag, -fp.real
         t, s = np.cos(eta)[:, None], np.sin(eta)[:, None]
         n = np.arange(0, self.N + 1)
-        P = np.zeros((len(r), self.N + 2))
-        D = np.zeros_like(P)
-        P[:, 0], P[:, 1], D[:, 1] = 1.0, t[:, 0], 1.0
+        P = np.zeros((4, len(r), self.N + 2))        # P_n and its first three derivatives
+        P[0, :, 0], P[0, :, 1], P[1, :, 1] = 1.0, t[:, 0], 1.0
         for j in range(1, self.N + 1):
-            P[:, j + 1] = ((2 * j + 1) * t[:, 0] * P[:, j] - j * P[:, j - 1]) / (j + 1)
-            D[:, j + 1] = D[:, j - 1] + (2 * j + 1) * P[:, j]
-        P, D = P[:, :-1], D[:, :-1]
+            P[0, :, j + 1] = ((2 * j + 1) * t[:, 0] * P[0, :, j] - j * P[0, :, j - 1]) / (j + 1)
+            P[1:, :, j + 1] = P[1:, :, j - 1] + (2 * j + 1) * P[:-1, :, j]
+        P, D, D2, D3 = P[..., :-1]
         if m == 0:
             Q, Qe = P, -s * D
-        else:
+        elif m == 1:
             Q, Qe = s * D, -t * D + n * (n + 1) * P
+        else:
+            Q, Qe = s * s * D2, 2 * s * t * D2 - s**3 * D3
         Q, Qe, k = Q[:, m:], Qe[:, m:], n[m:] + 0.5
         w = np.cosh(xi) - np.cos(eta)
         sw = np.sqrt(w)[:, None]
@@ -96,17 +104,20 @@ class _Field:
 
     def velocity_columns(self, r, z):
         """(npts, 3, ncols): (u_r, u_phi, u_z) amplitudes of u = grad(x.B + chi) - 2B with
-        B = (beta, 0, gamma cos phi), chi cos phi; beta of order m = 0, gamma, chi m = 1."""
+        B = (beta, 0, gamma cos phi), chi cos phi; beta of order m = 0, gamma, chi m = 1 (order 1),
+        or B_x + i B_y = beta e^{-i phi}, B_z = gamma cos 2phi, chi cos 2phi; beta m = 1,
+        gamma, chi m = 2 (order 2: amplitudes of cos 2phi, sin 2phi, cos 2phi)."""
         cols = []
-        for m, kind in ((0, "beta"), (1, "gamma"), (1, "chi")):
+        k = self.order
+        for m, kind in ((k - 1, "beta"), (k, "gamma"), (k, "chi")):
             f, fr, fz = self.harmonics(r, z, m)
             R, Z = r[:, None], z[:, None]
-            if kind == "beta":      # x.B = r cos(phi) beta
-                u = (R * fr + f - 2 * f, -f + 2 * f, R * fz)
-            elif kind == "gamma":   # x.B = z gamma cos(phi)
-                u = (Z * fr, -Z * f / R, Z * fz + f - 2 * f)
+            if kind == "beta":      # x.B = r cos(k phi) beta
+                u = (R * fr + f - 2 * f, (-f + 2 * f) * (k == 1), R * fz)
+            elif kind == "gamma":   # x.B = z gamma cos(k phi)
+                u = (Z * fr, -k * Z * f / R, Z * fz + f - 2 * f)
             else:
-                u = (fr, -f / R, fz)
+                u = (fr, -k * f / R, fz)
             cols.append(np.stack(u, axis=1))
         return np.concatenate(cols, axis=2)
 
@@ -119,7 +130,8 @@ class _Field:
             r, z = self.c * np.sin(eta) / w, self.c * np.sinh(xi) / w
             B = self.velocity_columns(r, z)
             zr = z - self.h
-            data = {"t": (1 + 0 * r, -1 + 0 * r, 0 * r), "r": (zr, -zr, -r), "s": (zr, -zr, r)}[kind]
+            data = {"t": (1 + 0 * r, -1 + 0 * r, 0 * r), "r": (zr, -zr, -r), "s": (zr, -zr, r),
+                    "z": (r, -r, 0 * r)}[kind]
             wt = np.sqrt(wq / w)
             for comp in range(3):
                 rows.append(B[:, comp, :] * wt[:, None])
@@ -130,6 +142,21 @@ class _Field:
             co, *_ = np.linalg.lstsq(A / sc, y, rcond=1e-13)
         self.coef = co / sc
         return np.linalg.norm(A @ self.coef - y) / np.linalg.norm(y)
+
+    def wall_moment(self):
+        """S_xx (on the fluid) = int_wall x sigma_xz dS = (pi/2) int r^2 (u_r' - u_phi') dr
+        (amplitudes, ' = d/dz at the wall, where u = 0 and sigma_xz = du_x/dz): the symmetric
+        traceless first moment of the tractions is conserved between the sphere and the wall,
+        and the m = 2 far field (~ r^-3) carries none of it."""
+        x, wq = np.polynomial.legendre.leggauss(2 * self.N + 100)
+        eta = 0.5 * np.pi * (x + 1)
+        r = self.c / np.tan(eta / 2)
+        dr = self.c / (2 * np.sin(eta / 2) ** 2) * 0.5 * np.pi * wq
+        d = 1e-4 * (np.hypot(r, self.h) - 1)
+        u1 = self.velocity_columns(r, d) @ self.coef
+        u2 = self.velocity_columns(r, 2 * d) @ self.coef
+        du = (4 * u1 - u2) / (2 * d[:, None])
+        return 0.5 * np.pi * np.sum(r**2 * (du[:, 0] - du[:, 1]) * dr)
 
     def far_strength(self):
         """D = lim R^2 u_x(x = z = R/sqrt2) * 2 sqrt2 / (3/(2 pi)), fitted in 1/R."""
@@ -188,3 +215,32 @@ def test_ym_limits():
     # monotone decreasing from contact to the far field
     g = resistance_scalars(np.geomspace(1e-6, 1e3, 300))[:, IDX["YM"]]
     assert np.all(np.diff(g) < 0)
+
+
+@pytest.mark.parametrize("eps", [0.002, 0.05, 0.5, 5.0, 50.0])
+def test_zm_from_the_wall_shear_stress_equals_the_table(eps):
+    """ZM (m = 2 strain E' = e_x e_x - e_y e_y in the wall plane) by a route the generator does
+    not use: the wall shear stress moment (`_Field.wall_moment`) of a separately computed field.
+    Measured relative agreement 3e-8..9e-8 (the O(delta^2) of the one-sided wall derivative;
+    tolerance 1e-6)."""
+    fld = _Field(eps, order=2)
+    assert fld.solve("z") < 1e-7
+    zm = fld.wall_moment() / (20 * math.pi / 3)
+    assert zm == pytest.approx(resistance_scalars(eps)[IDX["ZM"]], rel=1e-6)
+
+
+def test_zm_limits():
+    """Far away ZM - 1 ~ (a/h)^3 (Swan-Brady inverse: generator log); near contact ZM tends to a
+    finite constant with the eps ln(1/eps) coefficient -3/5, the lambda -> infinity limit of
+    Jeffrey 1992's Z11M (g3 = -(3/10)(l^2 + l^4)(1+l)^-3, xi = 2 eps/(1+l))."""
+    a, b, c0, c1 = near_contact_expansion()["ZM"]
+    assert (a, b) == (0.0, 0.0)
+    assert c1 == pytest.approx(-0.6, rel=1e-4)
+    f = resistance_scalars(1e-6)[IDX["ZM"]]
+    assert f == pytest.approx(c0 + c1 * 1e-6 * math.log(1e6), abs=2e-6)      # + c2 eps, c2 ~ 0.5
+    assert 1.0 < c0 < 1.5
+    for h in (10.0, 100.0, 1001.0):
+        y = resistance_scalars(h - 1)[IDX["ZM"]] - 1
+        assert 0 < y * h**3 < 1.0
+    g = resistance_scalars(np.geomspace(1e-6, 1e3, 300))[:, IDX["ZM"]]
+    assert np.all(np.diff(g[g.size // 10:]) < 0)

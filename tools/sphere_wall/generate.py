@@ -3,7 +3,7 @@
 
 Usage::
 
-    .venv/bin/python tools/sphere_wall/generate.py            # table + all checks (~2 min, 2 cores)
+    .venv/bin/python tools/sphere_wall/generate.py            # table + all checks (~5 min, 2 cores)
     .venv/bin/python tools/sphere_wall/generate.py --check    # checks only, no file written
     .venv/bin/python tools/sphere_wall/generate.py --quick    # skip the slow multiple-precision
                                                               # near-contact cross-check
@@ -16,8 +16,10 @@ What it does (details, sources and measured errors in README.md beside this file
    cancellation-free forms) for eps < EPS_MP, mpmath with the formulas as printed
    (``bipolar_mp.py``) for eps >= EPS_MP;
    and the axisymmetric stream-function solutions (Stimson & Jeffery 1926 / Brenner 1961,
-   ``axisym.py``: normal translation and the axisymmetric strain);
-2. converts them to the nine KK-normalized functions XA YA YB XC YC XG YG YH XM (sign convention
+   ``axisym.py``: normal translation and the axisymmetric strain), and for YM, ZM the dense
+   m = 1, 2 strain solutions (``m1_field.py``, ``m1_strain.py``: eps >= 2.6e-3, fitted
+   near-contact expansion below);
+2. converts them to the eleven KK-normalized functions XA YA YB XC YC XG YG YH XM YM ZM (sign convention
    of J&O: on the fluid; d from the sphere to the wall; see the README for the mapping);
 3. stores per panel the Chebyshev coefficients of the smooth remainders
    ``g = f - a/eps - b ln(1/eps)`` (eps <= 1) or ``g = (f - f_inf) (1+eps)^p`` (eps >= 1);
@@ -61,14 +63,14 @@ DEG = 16                 # Chebyshev degree per panel (Lobatto nodes)
 FORMAT_VERSION = 3
 
 EXACT9 = ("XA", "YA", "YB", "XC", "YC", "XG", "YG", "YH", "XM")     # closed-form bipolar solutions
-EXACT = EXACT9 + ("YM",)                                            # + the dense m = 1 solution
+EXACT = EXACT9 + ("YM", "ZM")                                      # + the dense m = 1, 2 solutions
 #: near contact f ~ a/eps + b ln(1/eps) + ...: (a, b) (fs 4.3, 4.4, 4.7, 5.1, 5.2)
 SING = {"XA": (1.0, 0.2), "YA": (0.0, 8 / 15), "YB": (0.0, -0.2), "XC": (0.0, 0.0),
         "YC": (0.0, 0.4), "XG": (1.5, -1.2), "YG": (0.0, 0.7), "YH": (0.0, -0.1),
-        "XM": (0.6, -1.08), "YM": (0.0, 0.96)}
+        "XM": (0.6, -1.08), "YM": (0.0, 0.96), "ZM": (0.0, 0.0)}
 #: far field f ~ f_inf + O((a/h)^p): (f_inf, p)
 FAR = {"XA": (1.0, 1), "YA": (1.0, 1), "YB": (0.0, 4), "XC": (1.0, 3), "YC": (1.0, 3),
-       "XG": (0.0, 2), "YG": (0.0, 2), "YH": (0.0, 3), "XM": (1.0, 3), "YM": (1.0, 3)}
+       "XG": (0.0, 2), "YG": (0.0, 2), "YH": (0.0, 3), "XM": (1.0, 3), "YM": (1.0, 3), "ZM": (1.0, 3)}
 ZETA3 = 1.2020569031595942854
 
 
@@ -152,11 +154,12 @@ def ym_fit_nodes() -> np.ndarray:
     return np.array(sorted(e for e in nodes if lo <= e <= hi))
 
 
-def ym_near() -> np.ndarray:
-    """Near-contact coefficients of YM (c0, c1, ...), fitted once to the dense solutions."""
+def ym_near() -> dict:
+    """Near-contact coefficients (c0, c1, ...) of YM and ZM, fitted once to the dense solutions."""
     if not _YM_FIT:
         nodes = ym_fit_nodes()
-        _YM_FIT.append(m1.fit(nodes, [ym_dense(e)["YM"] for e in nodes], m1.YM_LOG, FIT_TERMS))
+        _YM_FIT.append({n: m1.fit(nodes, [ym_dense(e)[n] for e in nodes], m1.LOG[n], FIT_TERMS)
+                        for n in ("YM", "ZM")})
     return _YM_FIT[0]
 
 
@@ -168,10 +171,9 @@ def exact(eps: float) -> dict:
     out = exact9(eps)
     if eps >= m1.EPS_DENSE:
         d = ym_dense(eps)
-        out.update(YM=d["YM"], YG_force=d["YG_force"], YH_torque=d["YH_torque"])
-        out["YM-1"] = d["YM-1"]
+        out.update({k: d[k] for k in ("YM", "ZM", "YM-1", "ZM-1", "YG_force", "YH_torque")})
     else:
-        out["YM"] = float(m1.evaluate(ym_near(), eps, m1.YM_LOG))
+        out.update({n: float(m1.evaluate(co, eps, m1.LOG[n])) for n, co in ym_near().items()})
     return out
 
 
@@ -397,23 +399,7 @@ def two_sphere_comparison() -> list:
             s2 = -(f2b[idx[n + "11"]] - f2[idx[n + "11"]]) / math.log(r)
             sw = -(fwb[n] - fw[n]) / math.log(r)
             rows.append((eps, n, fw[n], f2[idx[n + "11"]], sw, s2))
-        for n in APPROX:
-            s2 = -(f2b[idx[n + "11"]] - f2[idx[n + "11"]]) / math.log(r)
-            rows.append((eps, n, approx_sing(n, eps), f2[idx[n + "11"]], approx_slope(n, eps), s2))
     return rows
-
-
-APPROX = ("ZM",)
-
-
-def approx_sing(name: str, eps: float) -> float:
-    L = math.log(1.0 / eps)
-    return {"ZM": 0.0 * L}[name]
-
-
-def approx_slope(name: str, eps: float) -> float:
-    """-d f/d ln(eps) of the approximate singular forms."""
-    return {"ZM": 0.0}[name]
 
 
 def check_far_field() -> dict:
@@ -425,7 +411,8 @@ def check_far_field() -> dict:
         sb = swan_brady_scalars(h)
         out[h] = {n: abs(sb[n] - d[n]) / abs(d[n]) for n in EXACT}
         out[h]["XM-1"] = abs((sb["XM"] - 1.0) - d["XM-1"]) / abs(d["XM-1"])
-        out[h]["YM-1"] = abs((sb["YM"] - 1.0) - d["YM-1"]) / abs(d["YM-1"])
+        for n in ("YM", "ZM"):
+            out[h][n + "-1"] = abs((sb[n] - 1.0) - d[n + "-1"]) / abs(d[n + "-1"])
     return out
 
 
@@ -522,12 +509,12 @@ def main(argv=None) -> int:
                  f"limits of the two-sphere g3: max abs {dc1.max():.0e}")
     if dc1.max() > 1e-6 or dc0.max() > 1e-8:
         raise SystemExit("near-contact expansion inconsistent")
-    log("YM (dense m = 1 solution, m1_field.py) ...")
+    log("YM, ZM (dense m = 1, 2 solutions, m1_field.py) ...")
     ym = m1.checks(ym_fit_nodes(), ym_near(), ym_dense, exact9)
     for line in ym["lines"]:
         log("  " + line)
-    notes.append("YM: " + "; ".join(ym["lines"]))
-    near_c = np.vstack((near_c, ym_near()[None, :]))
+    notes.append("YM, ZM: " + "; ".join(ym["lines"]))
+    near_c = np.vstack((near_c, ym_near()["YM"][None, :], ym_near()["ZM"][None, :]))
 
     log("table ...")
     br, coefs, near, nodes = build_table()
@@ -555,10 +542,10 @@ def main(argv=None) -> int:
             f"(XC), O'Neill 1964 (YA, YB), Dean & O'Neill 1963 as corrected by GCB 1967 I (YC, YB check), "
             f"fixed sphere in shear fs 4.8 / GCB 1967 II + reciprocal theorem fs 5.1 (YG, YH), "
             f"Stimson-Jeffery 1926 / Brenner 1961 stream function for the m = 0 strain and translation "
-            f"(XG from the force, XM from the wall tractions; axisym.py); YM from a dense "
-            f"Papkovich-Neuber solution in bipolar harmonics (m1_field.py, stresslet by quadrature of "
+            f"(XG from the force, XM from the wall tractions; axisym.py); YM, ZM from dense "
+            f"Papkovich-Neuber solutions in bipolar harmonics (m1_field.py, stresslet by quadrature of "
             f"the sphere tractions) for eps >= {m1.EPS_DENSE:g} and its fitted near-contact expansion "
-            f"below (m1_strain.py); ZM not tabulated (approximate, module docstring); float64 "
+            f"below (m1_strain.py); ZM likewise from the m = 2 strain; float64 "
             f"cancellation-free forms for eps < {EPS_MP}, mpmath {DPS} digits (formulas as printed) above; "
             f"truncation 40+30/alpha; KK normalization, on-fluid sign, d from sphere to wall; "
             f"{len(br) - 1} Chebyshev panels (degree {DEG}) in u = ln(eps) on {EPS_RANGE}; "

@@ -1,4 +1,4 @@
-"""Sphere-plane problems of azimuthal order m = 1 solved for the full velocity field (dense).
+"""Sphere-plane problems of azimuthal order m = 1, 2 solved for the full velocity field (dense).
 
 Part of the generator of ``wallsd/data/sphere_wall_resistance.npz`` (README.md beside this
 file).  Paper coordinates (wall z = 0, fluid z > 0, sphere radius a = 1, centre (0, 0, h),
@@ -18,7 +18,8 @@ sinh((n+1/2)(alpha - xi))/sinh((n+1/2) alpha) (the reverse), n <= N: ~6N unknown
 z-only form z grad(Phi) - Phi e_z + grad(chi) + curl(Lambda e_z) is NOT complete here -- the
 domain is not convex along z -- and fails to fit the boundary data; an additional
 B_x + i B_y = beta2 e^{2 i phi} family changes nothing, so it is left out and the system
-has full rank.)  They are fixed by
+has full rank.)  For m = 2 (velocity (u_r cos 2phi, u_phi sin 2phi, u_z cos 2phi)) the same
+with B_x + i B_y = beta1 e^{-i phi} (m = 1), B_z = gamma cos(2 phi), chi cos(2 phi) (m = 2).  They are fixed by
 least squares on the no-slip conditions (wall: u = 0; sphere: the prescribed surface velocity)
 at Gauss-Legendre points in eta, rows weighted by w^(-1/2): a dense solve (QR, cost ~ N^3),
 which is why the generator uses it only for eps >= 2.6e-3 (N <= ~440) and the fitted
@@ -30,7 +31,8 @@ stresslet follow by quadrature of the traction over the sphere (Gauss-Legendre i
 trapezoid in phi).
 
 Problems ('kind'), surface velocity on the sphere (r_c = x - x_c):
-  't'  translation U = e_x;   'r'  rotation Omega = e_y;   's'  strain E' = e_x e_z + e_z e_x.
+  't'  translation U = e_x;   'r'  rotation Omega = e_y;   's'  strain E' = e_x e_z + e_z e_x;
+  'z'  strain E' = e_x e_x - e_y e_y (m = 2).
 """
 from __future__ import annotations
 
@@ -104,11 +106,14 @@ def _harmonics(alpha, xi, eta, N):
     return out
 
 
-#: unknown families: (name, m, first n)
-FAMILIES = (("beta0", 0, 0), ("gamma", 1, 1), ("chi", 1, 1))
+#: unknown families per azimuthal order: (name, m of the harmonics, first n)
+FAMILIES = {1: (("beta0", 0, 0), ("gamma", 1, 1), ("chi", 1, 1)),
+            2: (("beta1", 1, 1), ("gamma", 2, 2), ("chi", 2, 2))}
+#: azimuthal order of each problem
+ORDER = {"t": 1, "r": 1, "s": 1, "z": 2}
 
 
-def _basis_velocity(alpha, xi, eta, N, pressure=False):
+def _basis_velocity(alpha, xi, eta, N, pressure=False, order=1, families=None):
     """Velocity amplitudes (u_r, u_phi, u_z) of all basis flows at points (xi, eta).
 
     Papkovich-Neuber: u = grad(x.B + chi) - 2B, p = 2 div B, with
@@ -116,6 +121,10 @@ def _basis_velocity(alpha, xi, eta, N, pressure=False):
     psi = r (beta0 + beta2) + z gamma + chi:
     u_r = psi_r - 2(beta0 + beta2), u_phi = -psi/r - 2(beta2 - beta0), u_z = psi_z - 2 gamma,
     p = 2 (beta0_r + beta2_r + 2 beta2/r + gamma_z).
+    Order 2 (velocity (u_r cos 2phi, u_phi sin 2phi, u_z cos 2phi)): B_x + i B_y =
+    beta1 e^{-i phi}, B_z = gamma cos(2 phi), chi cos(2 phi), psi = r beta1 + z gamma + chi:
+    u_r = psi_r - 2 beta1, u_phi = -2 psi/r + 2 beta1, u_z = psi_z - 2 gamma,
+    p = 2 (beta1_r - beta1/r + gamma_z).
     Returns (..., 3, ncols), or the pressures (..., ncols) if pressure=True.
     """
     c = math.sinh(alpha)
@@ -126,21 +135,24 @@ def _basis_velocity(alpha, xi, eta, N, pressure=False):
     z = (c * np.sinh(xi) / w)[..., None]
     H = _harmonics(alpha, xi, eta, N)
     out = []
-    for name, m, n0 in FAMILIES:
+    k = order
+    for name, m, n0 in (families or FAMILIES[order]):
         for f, fr, fz in H[m]:
             f, fr, fz = f[..., n0:], fr[..., n0:], fz[..., n0:]
             if pressure:
                 out.append({"beta0": 2 * fr, "beta2": 2 * (fr + 2 * f / r),
-                            "gamma": 2 * fz, "chi": 0 * f}[name])
+                            "beta1": 2 * (fr - f / r), "gamma": 2 * fz, "chi": 0 * f}[name])
                 continue
             if name == "beta0":
                 u = (r * fr - f, f, r * fz)
             elif name == "beta2":
                 u = (r * fr - f, -3 * f, r * fz)
+            elif name == "beta1":
+                u = (r * fr - f, 0 * f, r * fz)
             elif name == "gamma":
-                u = (z * fr, -z * f / r, z * fz - f)
+                u = (z * fr, -k * z * f / r, z * fz - f)
             else:
-                u = (fr, -f / r, fz)
+                u = (fr, -k * f / r, fz)
             out.append(np.stack(u, axis=-2))
     return np.concatenate(out, axis=-1)
 
@@ -158,11 +170,13 @@ def surface_velocity(kind, alpha, eta):
         return np.stack([zr, -zr, -r])
     if kind == "s":      # E'.r_c = (z - h, 0, x)
         return np.stack([zr, -zr, r])
+    if kind == "z":      # E' = e_x e_x - e_y e_y: E'.r_c = (x, -y, 0), amplitudes of cos/sin 2phi
+        return np.stack([r, -r, 0 * r])
     raise ValueError(kind)
 
 
 def solve(alpha, kind, N=None, M=None):
-    """Coefficients (6N,) of the m = 1 problem 'kind' by weighted least squares."""
+    """Coefficients (~6N,) of the problem 'kind' by weighted least squares (QR)."""
     N = N or int(20 + 16 / alpha)
     M = M or int(1.5 * N + 20)
     x, wq = np.polynomial.legendre.leggauss(M)
@@ -170,7 +184,7 @@ def solve(alpha, kind, N=None, M=None):
     rows, rhs = [], []
     for xi0, data in ((alpha, surface_velocity(kind, alpha, eta)), (0.0, None)):
         xi = np.full_like(eta, xi0)
-        B = _basis_velocity(alpha, xi, eta, N)            # (M, 3, 6N)
+        B = _basis_velocity(alpha, xi, eta, N, order=ORDER[kind])      # (M, 3, ~6N)
         wt = np.sqrt(wq) / np.sqrt(np.cosh(xi0) - x)
         for comp in range(3):
             rows.append(B[:, comp, :] * wt[:, None])
@@ -186,11 +200,11 @@ def solve(alpha, kind, N=None, M=None):
     return coef, N, res
 
 
-def velocity(alpha, coef, N, xi, eta):
-    return _basis_velocity(alpha, xi, eta, N) @ coef
+def velocity(alpha, coef, N, xi, eta, order=1):
+    return _basis_velocity(alpha, xi, eta, N, order=order) @ coef
 
 
-def sphere_moments(alpha, kind, coef, N, nq=None, nphi=8, xi_s=None):
+def sphere_moments(alpha, kind, coef, N, nq=None, nphi=12, xi_s=None):
     """Force, torque (on the fluid) and stresslet S_xz (on the fluid, with the -(un+nu) term).
 
     Traction on the sphere from complex-step gradients; n = outward normal of the sphere.
@@ -205,9 +219,10 @@ def sphere_moments(alpha, kind, coef, N, nq=None, nphi=8, xi_s=None):
     eta = np.arccos(x)                     # integrate in t: d eta = dt/sin(eta)
     xs = alpha if xi_s is None else xi_s
     xi = np.full_like(eta, xs)
-    U = velocity(alpha, coef, N, xi, eta)                          # (nq, 3)
-    Uxi = velocity(alpha, coef, N, xi + 1j * STEP, eta).imag / STEP
-    Ueta = velocity(alpha, coef, N, xi, eta + 1j * STEP).imag / STEP
+    k = ORDER[kind]
+    U = velocity(alpha, coef, N, xi, eta, k)                       # (nq, 3)
+    Uxi = velocity(alpha, coef, N, xi + 1j * STEP, eta, k).imag / STEP
+    Ueta = velocity(alpha, coef, N, xi, eta + 1j * STEP, k).imag / STEP
     t, s = x, np.sin(eta)
     w = math.cosh(xs) - t
     a = c * (1 - t * math.cosh(xs)) / w**2
@@ -215,7 +230,7 @@ def sphere_moments(alpha, kind, coef, N, nq=None, nphi=8, xi_s=None):
     m2 = (w / c) ** 2
     Uz = (a[:, None] * Uxi + b[:, None] * Ueta) * m2[:, None]
     Ur = (b[:, None] * Uxi - a[:, None] * Ueta) * m2[:, None]
-    pr = _pressure(alpha, coef, N, xi, eta)
+    pr = _basis_velocity(alpha, xi, eta, N, pressure=True, order=k) @ coef
     r = c * s / w
     z = c * math.sinh(xs) / w
     zc, rad = c / math.tanh(xs), c / math.sinh(xs)          # centre height, radius of xi = xs
@@ -228,11 +243,12 @@ def sphere_moments(alpha, kind, coef, N, nq=None, nphi=8, xi_s=None):
     Emom = np.zeros((3, 3))
     for phi in (np.arange(nphi) + 0.5) * 2 * np.pi / nphi:
         cp, sp = math.cos(phi), math.sin(phi)
-        ar, ap, az = U[:, 0] * cp, U[:, 1] * sp, U[:, 2] * cp     # cylindrical components
+        ck, sk = math.cos(k * phi), math.sin(k * phi)
+        ar, ap, az = U[:, 0] * ck, U[:, 1] * sk, U[:, 2] * ck     # cylindrical components
         # derivatives of the cylindrical components
-        ar_r, ap_r, az_r = Ur[:, 0] * cp, Ur[:, 1] * sp, Ur[:, 2] * cp
-        ar_z, ap_z, az_z = Uz[:, 0] * cp, Uz[:, 1] * sp, Uz[:, 2] * cp
-        ar_p, ap_p, az_p = -U[:, 0] * sp, U[:, 1] * cp, -U[:, 2] * sp
+        ar_r, ap_r, az_r = Ur[:, 0] * ck, Ur[:, 1] * sk, Ur[:, 2] * ck
+        ar_z, ap_z, az_z = Uz[:, 0] * ck, Uz[:, 1] * sk, Uz[:, 2] * ck
+        ar_p, ap_p, az_p = -k * U[:, 0] * sk, k * U[:, 1] * ck, -k * U[:, 2] * sk
         # cylindrical gradient G[i][j] = d u_i / d x_j in (r, phi, z)
         G = np.zeros((nq, 3, 3))
         G[:, 0, 0] = ar_r
@@ -245,7 +261,7 @@ def sphere_moments(alpha, kind, coef, N, nq=None, nphi=8, xi_s=None):
         G[:, 2, 1] = az_p / r
         G[:, 2, 2] = az_z
         sig = G + np.transpose(G, (0, 2, 1))
-        sig[:, [0, 1, 2], [0, 1, 2]] -= (pr * cp)[:, None]
+        sig[:, [0, 1, 2], [0, 1, 2]] -= (pr * ck)[:, None]
         ncyl = np.stack([nr, 0 * nr, nz], axis=1)
         tc = np.einsum("qij,qj->qi", sig, ncyl)
         # to Cartesian
@@ -262,8 +278,3 @@ def sphere_moments(alpha, kind, coef, N, nq=None, nphi=8, xi_s=None):
     Ssym = 0.5 * (S + S.T) - np.trace(S) / 3 * np.eye(3)
     Sfluid = -Ssym + (Emom + Emom.T)
     return {"F": -F, "L": -L, "S": Sfluid}
-
-
-def _pressure(alpha, coef, N, xi, eta):
-    """Pressure amplitude (times cos phi)."""
-    return _basis_velocity(alpha, xi, eta, N, pressure=True) @ coef

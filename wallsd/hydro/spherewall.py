@@ -36,29 +36,23 @@ normal z; details in tools/sphere_wall/README.md)::
         E' = e (e_x e_z + e_z e_x) about its centre, wall at rest; S on the fluid, including the
         -mu (u n + n u) surface term; Papkovich-Neuber solution in bipolar harmonics,
         tools/sphere_wall/m1_field.py)
+    ZM = S_xx/((20/3) pi mu a^3 e)      (the same with E' = e (e_x e_x - e_y e_y), in the wall plane)
 
-Exact and approximate functions
--------------------------------
-* **Exact** (`EXACT` = XA YA YB XC YC XG YG YH XM YM): tabulated from the exact bipolar-coordinate
-  solutions; measured accuracy better than 1e-11 relative everywhere in `GAP_RANGE`
-  (exact solutions ~3e-13, interpolation <= 2e-12; tools/sphere_wall/README.md).  XG is
-  computed twice, from the force of the strain problem and from the wall-traction stresslet of
-  the translation problem (R_FE = R_SU^T): they agree to 9e-16.  YM (the m = 1 strain,
-  E' = t n + n t) comes from a dense bipolar-harmonic solution for eps >= 2.6e-3 (force and
-  torque of that solution = the exact YG, YH to 7e-11; truncation 2e-12) and, below, from its
-  near-contact expansion ``(24/25) L - 0.616767465 + 1.8912 eps L + ...`` fitted to it (the
-  fit reproduces a direct solution at eps = 1e-3 to 5e-12; its eps L coefficient is Jeffrey
-  1992's lambda -> infinity limit 1182/625).
-* **Approximate** (`APPROXIMATE` = ZM): the stresslet of a sphere held fixed in a strain in
-  the wall plane (m = 2) has no exact solution in this package yet.  ZM is **only the leading
-  near-contact singular term** of Jeffrey 1992's two-sphere form in the lambda -> infinity
-  limit (formulas.md 5.2), which is zero::
+Exact functions
+---------------
+All eleven (`EXACT`; `APPROXIMATE` is empty since table format 3) are tabulated from exact
+sphere-plane solutions; measured accuracy better than ~1e-11 relative everywhere in `GAP_RANGE`
+(exact solutions ~3e-13, interpolation <= 2e-12 for the nine closed-form bipolar functions;
+YM, ZM ~1e-11; tools/sphere_wall/README.md).  XG is computed twice, from the force of the strain
+problem and from the wall-traction stresslet of the translation problem (R_FE = R_SU^T): they
+agree to 9e-16.  YM and ZM (the strains E' = t n + n t, m = 1, and in the wall plane, m = 2)
+come from dense bipolar-harmonic solutions for eps >= 2.6e-3 (the force and torque of the
+m = 1 solution equal the exact YG, YH to 7e-11; truncation 2e-12) and, below, from their
+near-contact expansions fitted to them (they reproduce direct solutions at eps = 1e-3 to
+~1e-11; the fitted eps ln(1/eps) coefficients are Jeffrey 1992's lambda -> infinity limits
+1182/625 and -3/5)::
 
-      ZM = 0   (no singular term)
-
-  It is meant for a lubrication correction near contact only; it is **not** the full
-  function (which tends to 1 far from the wall and to a finite constant at contact).
-  Callers must taper or cut it off (e.g. `wallsd.wall_lubrication`).
+    YM = (24/25) L - 0.616767465 + 1.8912 eps L + ...      ZM = 1.297134392 - (3/5) eps L + ...
 """
 from __future__ import annotations
 
@@ -83,21 +77,21 @@ __all__ = [
 #: Names of the returned functions, in the order of the last axis of `resistance_scalars`.
 FUNCTION_NAMES: tuple[str, ...] = ("XA", "YA", "YB", "XC", "YC", "XG", "YG", "YH", "XM", "YM", "ZM")
 #: Functions computed from exact sphere-plane solutions.
-EXACT: tuple[str, ...] = ("XA", "YA", "YB", "XC", "YC", "XG", "YG", "YH", "XM", "YM")
+EXACT: tuple[str, ...] = ("XA", "YA", "YB", "XC", "YC", "XG", "YG", "YH", "XM", "YM", "ZM")
 #: Functions given only by their near-contact singular terms (see the module docstring).
-APPROXIMATE: tuple[str, ...] = ("ZM",)
+APPROXIMATE: tuple[str, ...] = ()
 #: Supported scaled gaps eps = (h - a)/a (inclusive).
 GAP_RANGE: tuple[float, float] = (1e-6, 1e3)
 
 #: Singular terms of the approximate functions: (coefficient of 1/eps, of ln(1/eps)).
-_APPROX_SING = {"ZM": (0.0, 0.0)}
+_APPROX_SING: dict = {}
 
 _DATA_NAME = "sphere_wall_resistance.npz"
 _FORMAT_VERSION = 3
 _EXACT_POS = np.array([FUNCTION_NAMES.index(n) for n in EXACT], dtype=np.int64)
 _APPROX_POS = np.array([FUNCTION_NAMES.index(n) for n in APPROXIMATE], dtype=np.int64)
-_APPROX_A = np.array([_APPROX_SING[n][0] for n in APPROXIMATE])
-_APPROX_B = np.array([_APPROX_SING[n][1] for n in APPROXIMATE])
+_APPROX_A = np.array([_APPROX_SING[n][0] for n in APPROXIMATE], dtype=np.float64)
+_APPROX_B = np.array([_APPROX_SING[n][1] for n in APPROXIMATE], dtype=np.float64)
 
 
 class _Table:
@@ -112,7 +106,7 @@ class _Table:
         if names != EXACT:
             raise RuntimeError(f"{_DATA_NAME}: unexpected function order {names}, expected {EXACT}")
         self.breaks = np.ascontiguousarray(z["breaks"], dtype=np.float64)
-        self.coefs = np.ascontiguousarray(z["coefs"], dtype=np.float64)     # (panel, deg+1, 10)
+        self.coefs = np.ascontiguousarray(z["coefs"], dtype=np.float64)     # (panel, deg+1, 11)
         self.near = np.ascontiguousarray(z["near"], dtype=np.bool_)
         sing = np.asarray(z["sing"], dtype=np.float64)
         far = np.asarray(z["far"], dtype=np.float64)
@@ -218,9 +212,7 @@ def resistance_scalars(eps) -> np.ndarray:
     ndarray, shape ``eps.shape + (11,)``, float64
         ``XA YA YB XC YC XG YG YH XM YM ZM`` (order of `FUNCTION_NAMES`); tensor forms and sign
         convention in the module docstring (d from the sphere towards the wall; force, torque and
-        stresslet on the fluid).  XA, YA, YB, XC, YC, XG, YG, YH, XM, YM are exact (relative
-        error < 1e-11); **ZM is only the near-contact singular term, 0** -- approximate, for
-        lubrication corrections near contact.
+        stresslet on the fluid).  All eleven are exact (relative error ~1e-11 or better).
 
     Raises
     ------
@@ -261,8 +253,8 @@ def near_contact_expansion() -> dict:
         solutions on eps in [1e-4, 3e-2] (c0 stable to ~2e-10, e.g. XA 0.9712799, YA 0.9542937,
         XC = zeta(3) with c1 = -1/2, XG 0.4604695 with c1 = -13/14, XM 2.5316735 with
         c1 = -83/35); YM's were fitted to the dense m = 1 solution on eps in [2.6e-3, 0.15]
-        (c0 = -0.616767465, c1 = 1.8912 = 1182/625).  For ZM (approximate) c0 = c1 = 0: only the
-        singular terms are known and that is what `resistance_scalars` returns.
+        (c0 = -0.616767465, c1 = 1.8912 = 1182/625), ZM's likewise to the m = 2 solution
+        (c1 = -3/5).
     """
     tab = _table()
     out = {}

@@ -24,14 +24,12 @@ resistance.
 
 ``R_plane`` is assembled from the 11 scalar functions ``XA YA YB XC YC XG YG YH XM YM ZM`` (KK
 normalization) with the tensor forms of the two-sphere functions (the wall plays a second sphere
-of infinite radius, direction ``d`` from the sphere towards the wall). Ten are exact
-(`wallsd.hydro.spherewall.EXACT`, XG, XM and YM included). For ZM no exact sphere-plane
-solution is available: it is the one-wall far-field value (Blake image system,
-`wallsd.blake`, projected onto the same basis) plus its near-contact singular term (the
-lambda -> infinity limit of the two-sphere lubrication form, which is zero), switched off
-smoothly by ``(1 - eps)^2`` at ``eps = 1``. It enters only the stresslets of spheres held in a
-strain in the plane of the wall (for the walls y = const: E_xx - E_zz, E_xz); YM (E_xy, E_yz)
-goes through the exact path like the others.
+of infinite radius, direction ``d`` from the sphere towards the wall). All eleven are exact
+(`wallsd.hydro.spherewall.EXACT`; XG, XM, YM and ZM included since table formats 2 and 3) and
+go through the same path. The path for functions without an exact sphere-plane solution
+(`wallsd.hydro.spherewall.APPROXIMATE`, empty at present) is kept: such a function would be its
+one-wall far-field value (Blake image system, `wallsd.blake`, projected onto the same basis)
+plus its near-contact singular terms, switched off smoothly by ``(1 - eps)^2`` at ``eps = 1``.
 
 The force of the gap acts on the wall: it is part of the spheres' force, torque and stresslet
 on the fluid, and enters the wall force through the reciprocal theorem
@@ -155,7 +153,7 @@ _APPROX_IDX = [NAMES.index(name) for name in APPROXIMATE]
 def _plane_and_far_scalars(eps):
     """(f_plane, f_ff), (11,) each for a float, (K, 11) for an array; unit radius: the scalar
     functions used for a sphere at scaled gap ``eps`` from a wall -- the exact ones of
-    `wallsd.spherewall` and, for the approximate one (ZM), the one-wall far field
+    `wallsd.spherewall` and, for approximate ones (none at present), the one-wall far field
     plus the near-contact singular terms tapered off by `approximate_taper` -- and those of the
     one-wall far field ``(M0 + M_Blake)^-1`` itself."""
     e = np.atleast_1d(np.asarray(eps, float))
