@@ -9,8 +9,10 @@ the walls. It gives no start, force law or run length. The plug-flow map of
 fraction (0.5 - 0.75), the confinement (H = 11.44 a and 19.6 a), the repulsion (none, F0 = 0.01
 and 1 at tau = 227), the start (random, one compact cluster) and the driving (set velocity, set
 force at the matching stress), over 20 strain units: up to phi_A = 0.72 the middle of the gap
-shears at 0.9 - 1.05 of the Couette rate, and only at phi_A = 0.75 (H = 11.44 a, F0 = 1) do some
-seeds lock into a plug moving at about dU/2 with slip at both walls.
+shears at 0.88 - 1.02 of the Couette rate (point means), and only at phi_A = 0.75 in the narrow
+gap (H = 11.44 a; with F0 = 1 or 0.01) do some runs lock into a plug moving at dU/2 with slip at
+both walls (one run in three; the others shear at 0.6 - 0.8). At H = 19.6 a, phi_A = 0.75 does
+not plug.
 
 This example runs both: the seed's stated conditions as closely as they are stated (25 spheres,
 phi_A = 0.6, L = H, a compact-cluster start, the weak repulsion F0 = 0.01 at tau = 227) and the
