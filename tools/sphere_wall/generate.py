@@ -277,17 +277,7 @@ def table_eval(br, coefs, near, eps: float) -> np.ndarray:
 # --------------------------------------------------------------------------------------
 # near-contact expansion
 # --------------------------------------------------------------------------------------
-def near_basis(eps: np.ndarray, nterms: int) -> np.ndarray:
-    """1, eps L, eps, eps^2 L, eps^2, ... (L = ln(1/eps))."""
-    L = np.log(1.0 / eps)
-    cols = [np.ones_like(eps)]
-    k = 1
-    while len(cols) < nterms:
-        cols.append(eps**k * L)
-        if len(cols) < nterms:
-            cols.append(eps**k)
-        k += 1
-    return np.array(cols).T
+near_basis = m1.near_basis  # 1, eps L, eps, eps^2 L, eps^2, ... (L = ln(1/eps)); one definition
 
 
 #: eps ln(1/eps) coefficients expected near contact: the lambda -> infinity limits of
