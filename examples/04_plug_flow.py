@@ -21,7 +21,8 @@ units with lubrication with spheres and walls and a run file. For each it report
 measure (`wallsd.analysis.plug`: the least-squares shear rate of the spheres in the middle half
 of the gap over dU/H, 1 = Couette, 0 = plug; block-averaged over t >= 100) and the slips at the
 walls, and it plots both time-averaged velocity profiles beside the Couette line and a sketch of
-the seed's plug. Full run: a few minutes here; ``smoke=True``: the first run for a few steps on
+the seed's plug. Full run: 8 + 18 minutes measured here while three other runs shared the two
+cores (the plugged run is the stiff one); ``smoke=True``: the first run for a few steps on
 coarse walls.
 """
 
