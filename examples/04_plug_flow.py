@@ -29,12 +29,12 @@ coarse walls.
 from pathlib import Path
 
 import wallsd  # noqa: F401  (first, before numpy: it sets OpenBLAS's spin time, see wallsd/__init__.py)
-import h5py
 import numpy as np
 
 from wallsd.analysis.observables import block_average, velocity_profile
 from wallsd.experiments.couette import couette_cell, shear
 from wallsd.io.hdf5 import H5Writer
+from wallsd.io.runfile import read_run
 
 
 def one_run(sc, run_file, skip):
@@ -43,11 +43,10 @@ def one_run(sc, run_file, skip):
     model = wallsd.Model(sc)
     res = shear(model, writers=[H5Writer(run_file, model)])
     H = float(sc.walls.height)
-    with h5py.File(run_file, "r") as h:
-        g = h["frames"]
-        t = g["time"][...]
-        series = {k: g[k][...] for k in ("plug_shear_rate", "slip_bottom", "slip_top")}
-        y, u = g["positions"][:, :, 1], g["velocities"][:, :, 0]
+    run = read_run(run_file)
+    t = run.time
+    series = {k: run.observables[k] for k in ("plug_shear_rate", "slip_bottom", "slip_top")}
+    y, u = run.positions[:, :, 1], run.velocities[:, :, 0]
     keep = t >= skip
     stats = {}
     for name, v in series.items():

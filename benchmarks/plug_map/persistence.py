@@ -8,18 +8,17 @@ per-frame values) for the original run and its continuation.
 Usage: python benchmarks/plug_map/persistence.py [EXTRA_STRAIN]   (default 40; ~5 min per run here)
 """
 
-import json
 import sys
 import time
 from dataclasses import replace
 from pathlib import Path
 
 import wallsd  # noqa: F401
-import h5py
 import numpy as np
 
+from wallsd.analysis.plug import plug_observables
 from wallsd.experiments.couette import shear
-from wallsd.scene import Scene
+from wallsd.io.runfile import read_run, scene_of_run
 
 HERE = Path(__file__).resolve().parent
 RUNS = [HERE / "out_h11/members/n=31_phi_area=0.75_height=11.44_start=random_repulsion=1.0,227.0_duration=228.8_seed=2.h5",
@@ -40,11 +39,9 @@ def main(extra=40.0):
         if not f.exists():
             print(f"{f.name}: not there (run the map's sweeps first)")
             continue
-        with h5py.File(f, "r") as h:
-            sc = Scene.from_dict(json.loads(h.attrs["scene"]))
-            g = h["frames"]
-            t, plug = g["time"][...], g["plug_shear_rate"][...]
-            x_last = g["positions"][-1]
+        run = read_run(f)
+        sc = scene_of_run(run)
+        t, plug, x_last = run.time, run.observables["plug_shear_rate"], run.positions[-1]
         H = float(sc.walls.height)
         print(f"{f.name}")
         print(f"  strain 0-20, windows of 10: plug shear rate {['%.3f' % v for v in windows(t, plug, H)]}")
@@ -53,11 +50,8 @@ def main(extra=40.0):
         t0 = time.perf_counter()
         res = shear(sc2)
         a = res.arrays()
-        vals = []
-        for xt, ut, w in zip(a["positions"], a["velocities"], a["wall_velocity"]):
-            y, u = xt[:, 1], ut[:, 0]
-            mid = np.abs(y - H / 2) < H / 4
-            vals.append(np.polyfit(y[mid], u[mid], 1)[0] * H / w if mid.sum() >= 2 else np.nan)
+        vals = [plug_observables(xt, ut, run.radii, H, 0.0, w)["plug_shear_rate"]  # bottom wall at rest
+                for xt, ut, w in zip(a["positions"], a["velocities"], a["wall_velocity"])]
         print(f"  continued {extra:g} strain units ({time.perf_counter() - t0:.0f} s): windows of 10: "
               f"{['%.3f' % v for v in windows(a['time'], np.array(vals), H)]}")
 

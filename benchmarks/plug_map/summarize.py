@@ -26,7 +26,9 @@ from pathlib import Path
 import h5py
 import numpy as np
 
+from wallsd.analysis.protocols import strain_history
 from wallsd.forces import near_pairs
+from wallsd.geometry import SlitCell
 
 PLUG = ("plug_shear_rate", "slip_bottom", "slip_top", "eta_wall")
 
@@ -160,16 +162,16 @@ def soak(dirs):
                 a = np.array(sc["spheres"]["radii"], float)
                 H, L = float(sc["walls"]["height"]), float(sc["walls"]["period"])
                 x = g["positions"][...]
+                cell = SlitCell(H, L)
                 gp = gw = np.inf
                 for xt in x[:: max(1, len(x) // 400)]:
                     *_, xi = near_pairs(xt, a, 0.5, L)
                     if len(xi):
                         gp = min(gp, float(xi.min()))
-                    gw = min(gw, float(np.min(np.minimum(xt[:, 1] - a, H - xt[:, 1] - a) / a)))
+                    gw = min(gw, float(np.min(cell.wall_gaps(xt, a) / a[:, None])))
                 t = g["time"][...]
                 wv = g["wall_velocities"][...]
-                du = wv[:, 1, 0] - wv[:, 0, 0]
-                strain = float(np.sum(0.5 * (du[1:] + du[:-1]) * np.diff(t))) / H
+                strain = float(strain_history(t, wv[:, 1, 0] - wv[:, 0, 0], H)[-1])
             for grp in mine:
                 grp.runs += 1
                 grp.steps += n_steps

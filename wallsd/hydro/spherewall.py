@@ -78,20 +78,13 @@ __all__ = [
 FUNCTION_NAMES: tuple[str, ...] = ("XA", "YA", "YB", "XC", "YC", "XG", "YG", "YH", "XM", "YM", "ZM")
 #: Functions computed from exact sphere-plane solutions.
 EXACT: tuple[str, ...] = ("XA", "YA", "YB", "XC", "YC", "XG", "YG", "YH", "XM", "YM", "ZM")
-#: Functions given only by their near-contact singular terms (see the module docstring).
+#: Functions without an exact sphere-plane solution: none since table format 3 (kept for callers).
 APPROXIMATE: tuple[str, ...] = ()
 #: Supported scaled gaps eps = (h - a)/a (inclusive).
 GAP_RANGE: tuple[float, float] = (1e-6, 1e3)
 
-#: Singular terms of the approximate functions: (coefficient of 1/eps, of ln(1/eps)).
-_APPROX_SING: dict = {}
-
 _DATA_NAME = "sphere_wall_resistance.npz"
 _FORMAT_VERSION = 3
-_EXACT_POS = np.array([FUNCTION_NAMES.index(n) for n in EXACT], dtype=np.int64)
-_APPROX_POS = np.array([FUNCTION_NAMES.index(n) for n in APPROXIMATE], dtype=np.int64)
-_APPROX_A = np.array([_APPROX_SING[n][0] for n in APPROXIMATE], dtype=np.float64)
-_APPROX_B = np.array([_APPROX_SING[n][1] for n in APPROXIMATE], dtype=np.float64)
 
 
 class _Table:
@@ -165,10 +158,9 @@ def _check_gaps(eps, who: str) -> np.ndarray:
 
 
 @njit(cache=True)
-def _evaluate(e, breaks, coefs, near, sing_a, sing_b, far_inf, far_pow, approx_a, approx_b,
-              exact_pos, approx_pos, out):
-    """Fill out (n, 11): piecewise Chebyshev (Clenshaw) for the exact functions, closed forms
-    for the approximate ones.  e: validated flat gaps (n,)."""
+def _evaluate(e, breaks, coefs, near, sing_a, sing_b, far_inf, far_pow, out):
+    """Fill out (n, 11): piecewise Chebyshev (Clenshaw) of every function (table columns in the
+    order of `FUNCTION_NAMES`).  e: validated flat gaps (n,)."""
     npan = breaks.size - 1
     deg = coefs.shape[1] - 1
     m = coefs.shape[2]
@@ -191,11 +183,9 @@ def _evaluate(e, breaks, coefs, near, sing_a, sing_b, far_inf, far_pow, approx_a
                 b1, b2 = t2 * b1 - b2 + coefs[p, k, j], b1
             g = t * b1 - b2 + coefs[p, 0, j]
             if near[p]:
-                out[i, exact_pos[j]] = g + sing_a[j] / x - sing_b[j] * u
+                out[i, j] = g + sing_a[j] / x - sing_b[j] * u
             else:
-                out[i, exact_pos[j]] = far_inf[j] + g / (1.0 + x) ** far_pow[j]
-        for j in range(approx_pos.size):
-            out[i, approx_pos[j]] = approx_a[j] / x - approx_b[j] * u
+                out[i, j] = far_inf[j] + g / (1.0 + x) ** far_pow[j]
 
 
 def resistance_scalars(eps) -> np.ndarray:
@@ -234,8 +224,7 @@ def resistance_scalars(eps) -> np.ndarray:
     if flat.size == 0:
         return out.reshape(shape + (len(FUNCTION_NAMES),))
     tab = _table()
-    _evaluate(flat, tab.breaks, tab.coefs, tab.near, tab.sing_a, tab.sing_b, tab.far_inf,
-              tab.far_pow, _APPROX_A, _APPROX_B, _EXACT_POS, _APPROX_POS, out)
+    _evaluate(flat, tab.breaks, tab.coefs, tab.near, tab.sing_a, tab.sing_b, tab.far_inf, tab.far_pow, out)
     return out.reshape(shape + (len(FUNCTION_NAMES),))
 
 
@@ -258,14 +247,9 @@ def near_contact_expansion() -> dict:
     """
     tab = _table()
     out = {}
-    for name in FUNCTION_NAMES:
-        if name in EXACT:
-            i = EXACT.index(name)
-            co = tab.near_expansion[i]
-            out[name] = (float(tab.sing_a[i]), float(tab.sing_b[i]), float(co[0]), float(co[1]))
-        else:
-            a, b = _APPROX_SING[name]
-            out[name] = (a, b, 0.0, 0.0)
+    for i, name in enumerate(FUNCTION_NAMES):
+        co = tab.near_expansion[i]
+        out[name] = (float(tab.sing_a[i]), float(tab.sing_b[i]), float(co[0]), float(co[1]))
     return out
 
 

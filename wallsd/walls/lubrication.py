@@ -25,11 +25,7 @@ resistance.
 ``R_plane`` is assembled from the 11 scalar functions ``XA YA YB XC YC XG YG YH XM YM ZM`` (KK
 normalization) with the tensor forms of the two-sphere functions (the wall plays a second sphere
 of infinite radius, direction ``d`` from the sphere towards the wall). All eleven are exact
-(`wallsd.hydro.spherewall.EXACT`; XG, XM, YM and ZM included since table formats 2 and 3) and
-go through the same path. The path for functions without an exact sphere-plane solution
-(`wallsd.hydro.spherewall.APPROXIMATE`, empty at present) is kept: such a function would be its
-one-wall far-field value (Blake image system, `wallsd.blake`, projected onto the same basis)
-plus its near-contact singular terms, switched off smoothly by ``(1 - eps)^2`` at ``eps = 1``.
+(`wallsd.hydro.spherewall.EXACT`; XG, XM, YM and ZM since table formats 2 and 3).
 
 The force of the gap acts on the wall: it is part of the spheres' force, torque and stresslet
 on the fluid, and enters the wall force through the reciprocal theorem
@@ -46,11 +42,10 @@ from ..hydro.blake import one_wall_self_mobility_unit
 from ..dofs import DofMap
 from ..geometry import SlitCell
 from ..errors import OverlapError
-from ..hydro.spherewall import APPROXIMATE as _APPROXIMATE
 from ..hydro.spherewall import FUNCTION_NAMES
 
-#: Order of the scalar functions, and those without an exact sphere-plane solution.
-NAMES, APPROXIMATE = FUNCTION_NAMES, _APPROXIMATE
+#: Order of the scalar functions.
+NAMES = FUNCTION_NAMES
 
 _T_CACHE: dict = {}
 
@@ -117,12 +112,6 @@ def far_field_scalars(eps, d=(0.0, -1.0, 0.0)) -> np.ndarray:
     return f if np.ndim(eps) else f[0]
 
 
-def approximate_taper(eps):
-    """Switch for the approximate (singular-term) functions: ``(1 - eps)^2`` below 1, else 0."""
-    eps = np.asarray(eps, float)
-    return np.where(eps < 1.0, (1.0 - np.minimum(eps, 1.0)) ** 2, 0.0)
-
-
 def plane_scalars(eps) -> np.ndarray:
     """The sphere-plane functions of `wallsd.spherewall` at scaled gap(s) ``eps``, (11,) for a
     float, (K, 11) for an array; below the tabulated range (gaps under 1e-6 a, reachable in a run
@@ -147,20 +136,14 @@ def plane_scalars(eps) -> np.ndarray:
     return out if np.ndim(eps) else out[0]
 
 
-_APPROX_IDX = [NAMES.index(name) for name in APPROXIMATE]
-
-
 def _plane_and_far_scalars(eps):
     """(f_plane, f_ff), (11,) each for a float, (K, 11) for an array; unit radius: the scalar
-    functions used for a sphere at scaled gap ``eps`` from a wall -- the exact ones of
-    `wallsd.spherewall` and, for approximate ones (none at present), the one-wall far field
-    plus the near-contact singular terms tapered off by `approximate_taper` -- and those of the
-    one-wall far field ``(M0 + M_Blake)^-1`` itself."""
+    functions used for a sphere at scaled gap ``eps`` from a wall (the exact ones of
+    `wallsd.spherewall`, `plane_scalars`) and those of the one-wall far field
+    ``(M0 + M_Blake)^-1`` itself."""
     e = np.atleast_1d(np.asarray(eps, float))
     f = plane_scalars(e)
     ff = far_field_scalars(e)
-    w = approximate_taper(e)[:, None]
-    f[:, _APPROX_IDX] = ff[:, _APPROX_IDX] + w * f[:, _APPROX_IDX]
     return (f, ff) if np.ndim(eps) else (f[0], ff[0])
 
 
