@@ -398,11 +398,20 @@ class PeriodicBox:
 
     def same_image(self, d: np.ndarray, raw: np.ndarray, raw_new: np.ndarray, new: "PeriodicBox") -> np.ndarray:
         """The vectors of the same images in the box ``new`` (another strain): ``d`` (P, 3) are image
-        vectors x_j - x_i + n @ lattice of raw differences ``raw`` (P, 3); returns
-        raw_new + n @ new.lattice (used for the path of a pair over a step in which the lattice
-        moves)."""
-        n = np.round((np.asarray(d, float) - raw) @ np.linalg.inv(self.lattice))
-        return np.asarray(raw_new, float) + n @ new.lattice
+        vectors x_j - x_i + n @ lattice of raw differences ``raw`` (P, 3); returns raw_new plus the
+        same translation carried with the shear to ``new``'s strain (used for the path of a pair over
+        a step in which the lattice moves). The translations are taken on the unreduced lattice (the
+        y row (gamma_t Ly, Ly, 0)), which moves continuously with the strain: the reduced `lattice`
+        jumps by Lx when the offset wraps at gamma_t Ly = (k + 1/2) Lx, and its integers would then
+        name another image."""
+        n = np.round((np.asarray(d, float) - raw) @ np.linalg.inv(self._sheared_lattice()))
+        return np.asarray(raw_new, float) + n @ new._sheared_lattice()
+
+    def _sheared_lattice(self) -> np.ndarray:
+        """The lattice with the unreduced offset gamma_t Ly in its y row (the same lattice as `lattice`)."""
+        A = np.diag(np.array(self.lengths, float))
+        A[1, 0] = self.strain * self.lengths[1]
+        return A
 
     def pairs(self, positions, radii, max_gap: float):
         """The near pairs of this box: (i, j, rvec, r, xi), ``rvec`` the vector from i to the image

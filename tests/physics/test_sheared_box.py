@@ -99,3 +99,25 @@ output = "box.h5"
     with h5py.File(full) as f:
         y = f["frames/positions"][:, 0, 1]
         assert (np.diff(y) > 0).any()  # sphere 0 crossed the y face (y jumps up by Ly)
+
+
+@pytest.mark.parametrize("strain", [0.5, 2.5, -1.5])
+def test_a_step_across_the_offset_wrap_keeps_each_image(strain):
+    """The reduced Lees-Edwards offset jumps from +Lx/2 to -Lx/2 at gamma_t Ly = (k + 1/2) Lx; a
+    step that straddles that strain must follow each pair's image continuously (regression: the
+    reduced lattice's integers named an image Lx away, so a close pair across the y faces "touched"
+    on its swept path and the run stalled at the wrap, issue 29). Reference: the minimum image of
+    the new box, which is the same image for a pair this close."""
+    from wallsd.dynamics.integrate import _swept_overlap
+
+    L = 10.0
+    b0, b1 = PeriodicBox((L, L, L), strain - 1e-9), PeriodicBox((L, L, L), strain + 1e-9)
+    assert abs(b0.offset - b1.offset) > 0.99 * L  # the representation wraps here
+    x_old = np.array([[5.0, 9.0, 5.0], [5.0 - b0.offset, 1.0 + 1e-6, 5.0]])  # 1e-6 apart across the y faces
+    raw = x_old[1] - x_old[0]
+    d0 = b0.minimum_image(raw)
+    assert 0 < np.linalg.norm(d0) - 2.0 < 2e-6
+    got = b0.same_image(d0[None], raw[None], raw[None], b1)[0]
+    assert np.allclose(got, b1.minimum_image(raw), atol=1e-12)
+    x_new = x_old + np.array([[0.0, 0.0, 0.0], [1e-12, 0.0, 0.0]])
+    assert _swept_overlap(x_old, x_new, np.ones(2), cell=b1, cell_old=b0) is None

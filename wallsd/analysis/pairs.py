@@ -1,6 +1,7 @@
 """The pair correlation g(r) of a monolayer in the x-periodic slit, normalised with the slit's own
 ideal gas (`strip_pair_density`), so that the walls and the finite period do not show up as
-structure.
+structure; and g(r) of the unbounded monolayer of a ``[box] monolayer`` (`plane_pair_correlation`,
+x and y periodic with the Lees-Edwards minimum image).
 
 Conventions as everywhere in wallsd: x flow (periodic, period L), y wall normal (walls at y = 0
 and y = H), monolayer centres at z = 0; reduced units a = 1, mu = 1.
@@ -17,7 +18,7 @@ from ..errors import SceneError
 from ..forces import near_pairs
 from ._inputs import edges, radii as check_radii
 
-__all__ = ["PairCorrelation", "strip_pair_density", "pair_correlation"]
+__all__ = ["PairCorrelation", "strip_pair_density", "pair_correlation", "plane_pair_correlation"]
 
 
 class PairCorrelation(NamedTuple):
@@ -166,3 +167,50 @@ def pair_correlation(positions, radii, height, period, r_max, bins) -> PairCorre
     with np.errstate(invalid="ignore", divide="ignore"):
         g = np.where(expected > 0, pairs / expected, np.nan)
     return PairCorrelation(0.5 * (e[1:] + e[:-1]), g, pairs, expected)
+
+
+def plane_pair_correlation(positions, cells, r_max, bins) -> PairCorrelation:
+    """g(r) of a monolayer periodic in x and y (the plane z = z0 of a ``[box] monolayer``, each frame
+    with its own Lees-Edwards lattice).
+
+    Pairs i < j are counted by their minimum-image distance (`wallsd.geometry.PeriodicBox.
+    minimum_image` of the frame's box) in bins [r_b, r_{b+1}); for r below half the shortest lattice
+    vector of the plane (L_min / 2: the offset of the sheared lattice never shortens a lattice vector
+    below min(Lx, Ly)) every pair has exactly one image at that distance, so the uniform reference is
+    exact: expected_b = T N (N - 1) / 2 pi (r_{b+1}^2 - r_b^2) / (Lx Ly).
+
+    Parameters
+    ----------
+    positions : (T, N, 3) or (N, 3) array_like [length], the centres (one z)
+    cells : PeriodicBox or sequence of T PeriodicBox, the frames' boxes (`wallsd.io.runfile.Run.cell_at`)
+    r_max : float [length], at most min(Lx, Ly) / 2
+    bins : int or (B+1,) array_like, bins on [0, r_max] or their edges [length]
+    """
+    from ..geometry import PeriodicBox
+
+    what = "plane_pair_correlation"
+    p = np.asarray(positions, float)
+    if p.ndim == 2:
+        p = p[None]
+    if p.ndim != 3 or p.shape[-1] != 3 or p.shape[1] < 2:
+        raise SceneError(f"{what}: positions: expected shape (T, N, 3) or (N, 3) with N >= 2, got {np.shape(positions)}")
+    cells = [cells] * len(p) if isinstance(cells, PeriodicBox) else list(cells)
+    if len(cells) != len(p) or not all(isinstance(c, PeriodicBox) for c in cells):
+        raise SceneError(f"{what}: cells: expected one PeriodicBox or {len(p)} (one per frame), got {len(cells)}")
+    Lx, Ly, _ = cells[0].lengths
+    r_max = number(r_max, f"{what}: r_max", positive=True)
+    if r_max > 0.5 * min(Lx, Ly) * (1 + 1e-12):
+        raise SceneError(f"{what}: r_max = {r_max:g} beyond min(Lx, Ly) / 2 = {0.5 * min(Lx, Ly):g}, where a pair can "
+                         "have two images; lower r_max")
+    z = p[..., 2]
+    if np.ptp(z) > 1e-9 * cells[0].lengths[2]:
+        raise SceneError(f"{what}: the centres' z spread over {np.ptp(z):.3g}: expected one plane (a monolayer)")
+    e = edges(bins, 0.0, r_max, what)
+    T, n = p.shape[:2]
+    i, j = np.triu_indices(n, 1)
+    pairs = np.zeros(len(e) - 1, dtype=np.int64)
+    for frame, cell in zip(p, cells):
+        d = cell.minimum_image(frame[j] - frame[i])
+        pairs += np.histogram(np.sqrt(np.einsum("ij,ij->i", d, d)), bins=e)[0]
+    expected = T * n * (n - 1) / 2 * np.pi * np.diff(e**2) / (Lx * Ly)
+    return PairCorrelation(0.5 * (e[1:] + e[:-1]), pairs / expected, pairs, expected)

@@ -136,7 +136,7 @@ def _box_stress(m, solution) -> np.ndarray:
     if ip is not None:
         _, _, rvec, fj = repulsion_pairs(solution.positions, m.radii, ip.F0, ip.tau, cell=m.box)
         Pi = Pi - np.einsum("pj,pk->jk", fj, rvec)
-    return Pi / m.box.volume
+    return Pi / m.scene.box.stress_volume(m.radii)
 
 
 def box_observables(model, solution) -> dict:

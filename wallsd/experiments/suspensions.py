@@ -21,7 +21,10 @@ In the box (`wallsd.geometry.PeriodicBox`, no walls) the fraction is phi = sum_i
 (Lx Ly Lz); `random_box_suspension` packs with the same machinery, asked of the box (its minimum
 image, wrap and pairs; no bounded coordinate; compressions shrink x, y and z alike), and reaches
 0.45 with 100 spheres in under a second (tests/unit/test_box_suspensions.py);
-`box_suspension_scene` makes the scene of a ``[box]`` table in simple shear.
+`box_suspension_scene` makes the scene of a ``[box]`` table in simple shear. The unbounded
+monolayer (``[box] monolayer = true``, `wallsd.scene.box`) starts from `random_box_monolayer`: the
+same machinery in the plane of shear (x and y periodic, z = Lz / 2), at an area fraction phi_A =
+sum_i pi a_i^2 / (Lx Ly); `box_monolayer_scene` is its scene.
 
 Everything is drawn from ``numpy.random.default_rng(seed)``: the result is a deterministic
 function of the arguments.
@@ -37,10 +40,10 @@ from .._validate import array, number
 from ..errors import SceneError
 from ..geometry import PeriodicBox, SlitCell
 from ..scene import Scene
-from .packings import _MARGIN, _WALL_MARGIN, _embed, _hard_sphere_mc, _pack, _radii, _verify
+from .packings import HEX_PACKING, _MARGIN, _WALL_MARGIN, _embed, _hard_sphere_mc, _pack, _radii, _verify
 
 __all__ = ["FCC_PACKING", "random_suspension", "layered_suspension", "suspension_scene", "random_box_suspension",
-           "box_suspension_scene"]
+           "box_suspension_scene", "random_box_monolayer", "box_monolayer_scene"]
 
 #: Densest packing of equal spheres, pi / (3 sqrt 2) = 0.7405 [1].
 FCC_PACKING = math.pi / (3.0 * math.sqrt(2.0))
@@ -357,20 +360,140 @@ def box_suspension_scene(phi, lengths, *, shear_rate=1.0, lubrication=True, seed
     short-range repulsion ``[interparticle]`` of ``repulsion = (F0, tau)`` (None or "none": no
     repulsion). Checked like any other scene.
     """
-    if isinstance(repulsion, str):
-        if repulsion != "none":
-            raise SceneError(f"box_suspension_scene: repulsion: expected (F0, tau), None or 'none', got {repulsion!r}")
-        repulsion = None
-    if not isinstance(lubrication, bool):
-        raise SceneError(f"box_suspension_scene: lubrication: expected true or false, got {lubrication!r}")
     pos, radii, L = random_box_suspension(phi, lengths, seed=seed, **start_options)
     got = 4.0 / 3.0 * math.pi * float(np.sum(radii**3)) / float(np.prod(L))
-    d = {"name": name or f"box suspension phi={got:.4g} N={len(radii)} seed={seed}",
-         "spheres": {"positions": pos.tolist(), "radii": radii.tolist()},
-         "box": {"lengths": list(L), "shear_rate": number(shear_rate, "box_suspension_scene: shear_rate")}}
+    d = _box_scene_dict(pos, radii, L, shear_rate, lubrication, repulsion, "box_suspension_scene")
+    d["name"] = name or f"box suspension phi={got:.4g} N={len(radii)} seed={seed}"
+    return Scene.from_dict(d)
+
+
+def _box_scene_dict(pos, radii, L, shear_rate, lubrication, repulsion, what) -> dict:
+    """The scene dict of a start in the box: spheres, ``[box]`` in simple shear, lubrication
+    (cutoff 2) when ``lubrication``, the repulsion ``(F0, tau)`` (None or "none": without)."""
+    if isinstance(repulsion, str):
+        if repulsion != "none":
+            raise SceneError(f"{what}: repulsion: expected (F0, tau), None or 'none', got {repulsion!r}")
+        repulsion = None
+    if not isinstance(lubrication, bool):
+        raise SceneError(f"{what}: lubrication: expected true or false, got {lubrication!r}")
+    d = {"spheres": {"positions": pos.tolist(), "radii": radii.tolist()},
+         "box": {"lengths": list(L), "shear_rate": number(shear_rate, f"{what}: shear_rate")}}
     if lubrication:
         d["lubrication"] = {"cutoff": 2.0}
     if repulsion is not None:
-        F0, tau = (float(x) for x in array(repulsion, (2,), "box_suspension_scene: repulsion (F0, tau)"))
+        F0, tau = (float(x) for x in array(repulsion, (2,), f"{what}: repulsion (F0, tau)"))
         d["interparticle"] = {"kind": "repulsion", "F0": F0, "tau": tau, "walls": False}
+    return d
+
+
+class _Plane:
+    """The x-y plane of a box (the cell the packing asks for a monolayer in it): x and y periodic
+    with the box's Lees-Edwards minimum image, z neither periodic nor bounded (the centres share it)."""
+
+    def __init__(self, box: PeriodicBox):
+        self.box = box
+        self.axis_periods = (box.lengths[0], box.lengths[1], None)
+
+    def scaled(self, factor: float) -> "_Plane":
+        Lx, Ly, Lz = self.box.lengths
+        return _Plane(PeriodicBox((Lx * factor, Ly * factor, Lz), self.box.strain))
+
+    def minimum_image(self, d):
+        return self.box.minimum_image(d)
+
+    def pairs(self, positions, radii, max_gap: float):
+        return self.box.pairs(positions, radii, max_gap)
+
+    def wall_gaps(self, positions, radii):
+        return self.box.wall_gaps(positions, radii)
+
+
+def random_box_monolayer(phi_area, lengths, *, n=None, radius=1.0, polydisperse=None, min_gap=1e-2, mc_sweeps=50,
+                         lz_factor=3.0, seed=0):
+    """Random non-overlapping monolayer at area fraction ``phi_area`` in the plane of shear of a
+    ``monolayer`` box (`wallsd.scene.box`): x and y periodic, all centres at z = Lz / 2.
+
+    The machinery of `wallsd.experiments.packings.random_monolayer` (a soft-disk quench with kicks,
+    compressions of x and y alike if it jams, hard-disk Monte Carlo) asked of the box's plane.
+
+    Parameters
+    ----------
+    phi_area : float [1]
+        Area fraction ``sum pi a_i^2 / (Lx Ly)``; reached to round-off.
+    lengths : (Lx, Ly) [length]
+        The requested plane; n = round(phi_area Lx Ly / (pi a^2)) unless ``n`` is given; both
+        lengths are then scaled by one factor (their ratio kept) so that the fraction is exact.
+    n, radius, polydisperse, min_gap, mc_sweeps, seed : as for `random_box_suspension`
+    lz_factor : float [1]
+        Lz = lz_factor max(Lx, Ly), at least `wallsd.scene.box.MONOLAYER_LZ` (2).
+
+    Returns
+    -------
+    positions : (n, 3) float [length], x in [0, Lx), y in [0, Ly), z = Lz / 2
+    radii : (n,) float [length]
+    lengths : (Lx, Ly, Lz) tuple of float [length], the box of the scene
+
+    Examples
+    --------
+    >>> pos, radii, L = random_box_monolayer(0.4, (14.0, 14.0), seed=1)   # 25 spheres, L = 14.0, Lz = 42.1
+    """
+    from ..scene.box import MONOLAYER_LZ
+
+    what = "random_box_monolayer"
+    L0 = _lengths(lengths, 2, f"{what}: lengths (Lx, Ly)")
+    phi = number(phi_area, f"{what}: phi_area", positive=True)
+    min_gap = number(min_gap, f"{what}: min_gap", nonneg=True)
+    mc_sweeps = number(mc_sweeps, f"{what}: mc_sweeps", integer=True, nonneg=True)
+    seed = number(seed, f"{what}: seed", integer=True, nonneg=True)
+    lz_factor = number(lz_factor, f"{what}: lz_factor", positive=True)
+    if lz_factor < MONOLAYER_LZ:
+        raise SceneError(f"{what}: lz_factor = {lz_factor:g}: expected >= {MONOLAYER_LZ:g} (the images of the layer "
+                         "across z would couple; wallsd.scene.box)")
+    if n is None and np.ndim(radius) > 0:
+        n = len(np.ravel(radius))
+    elif n is None:
+        a2 = float(np.mean(_radii(1000, radius, polydisperse, what) ** 2))
+        n = max(1, int(round(phi * L0[0] * L0[1] / (math.pi * a2))))
+    n = number(n, f"{what}: n", integer=True, positive=True)
+    radii = _radii(n, radius, polydisperse, what)
+    area = math.pi * float(np.sum(radii**2))
+    f = math.sqrt(area / phi / (L0[0] * L0[1]))
+    Lx, Ly = L0[0] * f, L0[1] * f
+    eff = math.pi * float(np.sum((radii + 0.5 * min_gap) ** 2)) / (Lx * Ly)
+    if eff >= HEX_PACKING:
+        raise SceneError(f"{what}: phi_area = {phi:g} (with the disks grown by min_gap / 2: {eff:.6g}) is not below the "
+                         f"close packing of disks {HEX_PACKING:.4f}; request a lower phi_area or min_gap")
+    amax = float(radii.max())
+    need = 2.0 * (2.0 * amax + min_gap)
+    if min(Lx, Ly) < need:
+        more = math.ceil(n * (need / min(Lx, Ly)) ** 2)
+        raise SceneError(f"{what}: the plane ({Lx:.6g}, {Ly:.6g}) at phi_area = {phi:g} with n = {n} has a side shorter "
+                         f"than 2 (2 a_max + min_gap) = {need:.6g}; use more spheres (n >= {more})")
+    box = PeriodicBox((Lx, Ly, lz_factor * max(Lx, Ly)))
+    plane = _Plane(box)
+    rng = np.random.default_rng(seed)
+    v, ok, worst = _pack(rng, radii, plane, (), min_gap + _MARGIN * float(radii.min()), phi, min_gap)
+    if not ok:
+        raise SceneError(f"{what}: could not reach phi_area = {phi:.6g} with n = {n} in the plane ({Lx:.6g}, {Ly:.6g}), "
+                         f"min_gap = {min_gap:g}: the relaxation jammed (best smallest gap {worst:.3g}); lower phi_area "
+                         "or min_gap")
+    if mc_sweeps:
+        v = _hard_sphere_mc(rng, v, radii, plane, (), min_gap, mc_sweeps)
+    positions = box.wrap(_embed(v))
+    positions[:, 2] = 0.5 * box.lengths[2]
+    _verify(positions, radii, box, min_gap, 0.0, what)
+    return positions, radii, box.lengths
+
+
+def box_monolayer_scene(phi_area, lengths, *, shear_rate=1.0, lubrication=True, seed=0, repulsion=None, name=None,
+                        **start_options) -> Scene:
+    """The scene of the unbounded monolayer (``[box] monolayer = true``) sheared in its plane at
+    ``shear_rate``: the start `random_box_monolayer` (``phi_area``, ``lengths`` (Lx, Ly), ``seed``,
+    ``start_options``: ``n``, ``radius``, ``polydisperse``, ``min_gap``, ``mc_sweeps``,
+    ``lz_factor``); lubrication and ``repulsion = (F0, tau)`` as `box_suspension_scene`."""
+    pos, radii, L = random_box_monolayer(phi_area, lengths, seed=seed, **start_options)
+    got = math.pi * float(np.sum(radii**2)) / (L[0] * L[1])
+    d = _box_scene_dict(pos, radii, L, shear_rate, lubrication, repulsion, "box_monolayer_scene")
+    d["box"]["monolayer"] = True
+    d["name"] = name or f"box monolayer phi_A={got:.4g} N={len(radii)} seed={seed}"
     return Scene.from_dict(d)

@@ -100,6 +100,7 @@ class Scene:
         cell.check_periods(self.spheres.radii, "[box] lengths")
         object.__setattr__(self, "spheres", replace(self.spheres, positions=cell.wrap(self.spheres.positions)))
         _check_periodic_overlaps(cell, self.spheres.positions, self.spheres.radii)
+        self.box.check_layer(self.spheres.positions)
 
     @property
     def flow_gradient(self) -> np.ndarray:
