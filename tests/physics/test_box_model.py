@@ -61,6 +61,28 @@ def test_strained_simple_cubic_array_stresslets_and_the_viscosity_coefficients()
     assert np.allclose(shear.angular_velocities, [[0.0, 0.0, -0.5]], atol=1e-12)
 
 
+def test_near_close_packing_the_array_viscosity_takes_the_lubrication_asymptotes():
+    """The review's Figure 4 (Nunan & Keller, J. Fluid Mech. 142, 1984: the viscosity of a cubic
+    array near close packing takes the asymptotic form of the lubrication between nearest
+    neighbours). Independent reference: the leading two-sphere lubrication terms (Jeffrey & Onishi,
+    J. Fluid Mech. 139, 1984: X^A_11 = 1/(4 xi), Y^A_11 = (1/6) log(1/xi) for equal spheres at the
+    scaled gap xi = h/a) summed over the 6 nearest neighbours of the simple cubic array of spacing
+    L = 2a + h with the stresslet as the pair virial: the diagonal strain E_xx = -E_yy squeezes the
+    neighbours along x and y, eta - 1 -> 3 pi a^2 / (4 L h); the off-diagonal strain E_xy slides them
+    without rotation, eta - 1 = (pi a / (2 L)) log(a/h) + O(1)."""
+    eta = {}
+    for h in (1e-3, 1e-4):
+        L = 2.0 + h
+        for name, E in (("xy", EXY), ("xx", EXX)):
+            sol = wallsd.solve(cubic(L, flow={"strain": E}, lubrication={"cutoff": 2.0}))
+            S = sol.stresslets[0] / L**3
+            eta[h, name] = (S[0, 1] if name == "xy" else S[0, 0]) / (2 * 0.5)
+    for h, tol in ((1e-3, 1e-2), (1e-4, 2e-3)):  # the correction is O(h log h): measured 7.0e-3, 9.1e-4
+        assert eta[h, "xx"] / (3 * np.pi / (4 * (2.0 + h) * h)) == pytest.approx(1.0, abs=tol)
+    slope = (eta[1e-4, "xy"] - eta[1e-3, "xy"]) / np.log(10.0)
+    assert slope == pytest.approx(np.pi / (2 * 2.0), rel=1e-2)  # measured 0.786 against 0.785
+
+
 def test_lubrication_with_a_spheres_own_images_equals_the_supercell():
     """A dense simple cubic array (phi = 0.45): one sphere with lubrication from its 13 pairs of
     images equals the 2 x 2 x 2 supercell, where the same pairs are between distinct spheres (and
