@@ -4,7 +4,13 @@ relative viscosity and the normal stress differences against the volume fraction
 
     PYTHONPATH=. .venv/bin/python benchmarks/box_shear.py run [--out DIR] [--jobs 2] [--strain 50] [--phi 0.3 ...]
                                                               [--seeds 1 2 3] [--n 100]
-    PYTHONPATH=. .venv/bin/python benchmarks/box_shear.py summary [--out DIR] [--skip 10] [--json FILE]
+    PYTHONPATH=. .venv/bin/python benchmarks/box_shear.py summary [--out DIR] [--skip 10] [--json FILE] [--docs]
+
+``--docs`` writes the table into docs/physics.md (between ``<!-- box_shear -->`` markers) and the
+figure docs/box_shear.png, with the dilute guide of Batchelor & Green (J. Fluid Mech. 56, 1972)
+eta_r = 1 + 5/2 phi + 5.2 phi^2 beside it (their O(phi^2) coefficient for simple shear, which
+rests on an assumption about the closed pair orbits and ignores the repulsion; a guide at phi = 0.1,
+not a reference beyond).
 
 What it measures: per volume fraction phi (default 0.1, 0.2, 0.3, 0.4, 0.45) the relative
 viscosity eta_r = 1 + Pi_xy / (mu gammadot) (the stresslet route with the box volume:
@@ -124,12 +130,11 @@ def summary(args):
     for h5 in sorted(out.glob("phi*_n*_seed*.h5")):
         phi = float(h5.stem.split("_")[0][3:])
         rows.setdefault(phi, []).append((h5.stem, member_stats(h5, args.skip)))
-    print("\n## Sheared suspensions in the periodic box (benchmarks/box_shear.py)\n")
-    print(f"Block averages after {args.skip:g} strain units; mean over seeds +- standard error over seeds (one "
-          "seed: its block-average error); N1, N2 over mu gammadot. Members without frames beyond the skip are "
-          "left out (listed below the table).\n")
-    print("| phi | seeds | N | L / a | strain | eta_r | N1 / (mu gammadot) | N2 / (mu gammadot) |")
-    print("|---|---|---|---|---|---|---|---|")
+    lines = [f"Block averages after {args.skip:g} strain units; mean over seeds +- standard error over seeds (one seed: "
+             "its block-average error); N1, N2 over mu gammadot; Batchelor & Green: 1 + 5/2 phi + 5.2 phi^2 (a dilute guide). "
+             "Members without frames beyond the skip are left out (listed below the table).", "",
+             "| phi | seeds | N | L / a | strain | eta_r | Batchelor & Green | N1 / (mu gammadot) | N2 / (mu gammadot) |",
+             "|---|---|---|---|---|---|---|---|---|"]
     result, short = {}, []
     for phi in sorted(rows):
         ms = [m for _, m in rows[phi] if "eta_stresslet" in m]
@@ -140,12 +145,53 @@ def summary(args):
         vals = {k: over_seeds(ms, k) for k in KEYS}
         result[phi] = {"vals": vals, "n_seeds": len(ms), "N": ms[0]["N"], "L": ms[0]["L"],
                        "strain": min(m["strain"] for m in ms)}
-        cells = " | ".join(f"{m:.3f} +- {s:.3f}" for m, s in vals.values())
-        print(f"| {phi:g} | {len(ms)} | {ms[0]['N']} | {ms[0]['L']:.2f} | {result[phi]['strain']:.3g} | {cells} |")
+        cells = [f"{m:.3f} +- {s:.3f}" for m, s in vals.values()]
+        bg = 1 + 2.5 * phi + 5.2 * phi**2
+        lines.append(f"| {phi:g} | {len(ms)} | {ms[0]['N']} | {ms[0]['L']:.2f} | {result[phi]['strain']:.3g} | {cells[0]} | "
+                     f"{bg:.3f} | {cells[1]} | {cells[2]} |")
     if short:
-        print("\nNo frames beyond the skip: " + ", ".join(short))
+        lines += ["", "No frames beyond the skip: " + ", ".join(short)]
+    text = "\n".join(lines)
+    print("\n## Sheared suspensions in the periodic box (benchmarks/box_shear.py)\n")
+    print(text)
     if args.json:
         Path(args.json).write_text(json.dumps(result, indent=1))
+    if args.docs:
+        import time
+
+        from _docs import commit, write_between
+
+        stamp = f"(benchmarks/box_shear.py summary --docs, {time.strftime('%Y-%m-%d')}, commit {commit()})"
+        write_between("docs/physics.md", "box_shear", stamp + "\n\n" + text)
+        figure(result, ROOT / "docs" / "box_shear.png")
+
+
+def figure(result, path) -> None:
+    import matplotlib
+    import numpy as np
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    phis = sorted(result)
+    fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4))
+    m = [result[p]["vals"]["eta_stresslet"] for p in phis]
+    a.errorbar(phis, [v[0] for v in m], [v[1] for v in m], fmt="o-", label="wallsd SD, periodic box (N = 100)")
+    f = np.linspace(0, 0.25, 50)
+    a.plot(f, 1 + 2.5 * f + 5.2 * f**2, "k:", label="Batchelor & Green 1972 (dilute)")
+    a.set_xlabel("phi")
+    a.set_ylabel("eta_r")
+    a.legend(fontsize=8)
+    a.set_title("random suspensions in simple shear")
+    for k, lab in (("N1", "N1"), ("N2", "N2")):
+        v = [result[p]["vals"][k] for p in phis]
+        b.errorbar(phis, [x[0] for x in v], [x[1] for x in v], fmt="o-", label=lab)
+    b.axhline(0, color="0.6", lw=0.8)
+    b.set_xlabel("phi")
+    b.set_ylabel("normal stress difference / (mu gammadot)")
+    b.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
 
 
 def main(argv=None):
@@ -159,6 +205,7 @@ def main(argv=None):
     s.add_argument("--out", default="box_shear_runs")
     s.add_argument("--skip", type=float, default=10.0)
     s.add_argument("--json", default=None)
+    s.add_argument("--docs", action="store_true")
     a = p.parse_args(argv)
     (run if a.cmd == "run" else summary)(a)
 

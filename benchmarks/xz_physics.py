@@ -19,7 +19,8 @@ between its ``<!-- xz_physics -->`` markers and the figure to docs/xz_physics.pn
 
 The scenes (`wallsd.experiments.suspensions.suspension_scene`): random starts (min gap 0.01 a),
 requested periods Lx = Lz = 12 a at H = 6 and 10 a, 8.5 a at H = 20 a (about 60, 100 and 100 spheres;
-scaled to reach phi exactly), the top wall at unit speed,
+scaled to reach phi exactly; ``--heights 40``: 6 a at H = 40 a, about 100 spheres, a narrow cell
+for the approach to the bulk at the same cost), the top wall at unit speed,
 pair and sphere-wall lubrication (cutoff 2), ``[walls] far_field = "tabulated"`` (the continuous
 walls), the default numerics preset (multiple time stepping, far-field refresh 0.1 a), Heun with
 error control (largest step 0.02 H: a strain of 0.02), and the short-range repulsion of Sierou &
@@ -48,7 +49,7 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 PHI = 0.3
 HEIGHTS = (6.0, 10.0, 20.0)
 SEEDS = (1, 2, 3)
-PERIODS = {6.0: 12.0, 10.0: 12.0, 20.0: 8.5}  # requested Lx = Lz: about 60, 100, 100 spheres
+PERIODS = {6.0: 12.0, 10.0: 12.0, 20.0: 8.5, 40.0: 6.0}  # requested Lx = Lz: about 60, 100, 100, 100 spheres
 TAU = 1000.0
 SHEAR_NUMBER = 1000.0  # 6 pi mu a^2 gammadot / F0
 
@@ -250,7 +251,7 @@ def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="cmd", required=True)
     r = run_parser(sub, "xz_physics_runs")
-    r.add_argument("--heights", type=float, nargs="+", default=list(HEIGHTS), choices=HEIGHTS)
+    r.add_argument("--heights", type=float, nargs="+", default=list(HEIGHTS), choices=tuple(PERIODS))
     s = sub.add_parser("summary")
     s.add_argument("--out", default="xz_physics_runs")
     s.add_argument("--skip", type=float, default=10.0)
