@@ -146,3 +146,29 @@ def test_plane_pair_correlation_counts_and_uniform_reference():
     assert np.all(np.abs(pc.g - 1.0) < 5.0 / np.sqrt(pc.expected))
     with pytest.raises(SceneError, match="beyond min"):
         plane_pair_correlation(pos, cells, 5.5, 10)
+
+
+def test_a_monolayer_run_stays_in_its_plane_and_records_the_slab_viscosity(tmp_path):
+    """A short run (Heun, across the Lees-Edwards offset wrap at strain 0.5): the centres keep
+    their z exactly (the mirror symmetry), and the run file's eta_stresslet is the slab count of a
+    fresh solve of the recorded frame."""
+    from wallsd.dynamics.simulation import Simulation
+    from wallsd.io.hdf5 import H5Writer
+    from wallsd.io.runfile import read_run
+    from wallsd.model.model import Driving
+
+    pos, radii, L = random_box_monolayer(0.35, (7.0, 7.0), n=4, seed=3, lz_factor=2.0)
+    d = {"spheres": {"positions": pos.tolist(), "radii": radii.tolist()},
+         "box": {"lengths": list(L), "shear_rate": 1.0, "monolayer": True}, "lubrication": {"cutoff": 2.0},
+         "run": {"dt": 0.1, "duration": 0.7, "integrator": "rk2", "output_every": 1}}
+    sc = Scene.from_dict(d)
+    model = wallsd.Model(sc)
+    sim = Simulation(model, writers=[H5Writer(tmp_path / "m.h5", model)])
+    state = sim.run()
+    assert state.time == pytest.approx(0.7) and np.all(state.positions[:, 2] == pos[0, 2])
+    r = read_run(tmp_path / "m.h5")
+    k = r.n_frames - 1
+    m = wallsd.Model(sc)
+    s = m.solve(np.asarray(r.positions)[k], Driving(strain=float(r.strains[k])))
+    assert np.asarray(r.observables["eta_stresslet"])[k] == pytest.approx(box_observables(m, s)["eta_stresslet"],
+                                                                            rel=1e-10)
