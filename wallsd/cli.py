@@ -394,6 +394,15 @@ def _cmd_vtk(args) -> int:
     return cli_vtk(args)
 
 
+def _box_note(path) -> None:
+    """The counting volume of a box run's stresses (a monolayer: per slab 2a)."""
+    from .io.runfile import read_run
+
+    b = read_run(path).box
+    if b is not None and b.monolayer:
+        print("(unbounded monolayer: eta_stresslet, sigma_xy, N1, N2 per slab Lx Ly 2a, not per box volume)")
+
+
 def _cmd_report(args) -> int:
     from .io.hdf5 import OBSERVABLES
     from .io.runfile import open_run_file, series_averages
@@ -415,6 +424,7 @@ def _cmd_report(args) -> int:
     print(f"{args.run}: {av['frames_used']} frames, t = {av['t_first']:.4g} .. {av['t_last']:.4g}{skipped}")
     print("(error bars: standard error of block means; 'blocks' = how many blocks, each longer than the "
           "series' correlation time)")
+    _box_note(args.run)
     if not av["present"]:
         print("no rheology in this file (a scene without walls or box)")
         return 0
