@@ -97,7 +97,9 @@ def coefficients(k, H):
         E = np.exp(-h)
         hE = h * E
         de = 1.0 - E * E + 2.0 * hE
-        do = np.where(h < 1.0, 2.0 * E * _sinh_minus(h), 1.0 - E * E - 2.0 * hE)
+        do = 1.0 - E * E - 2.0 * hE
+        small = h < 1.0  # the series there (no cancellation); sinh overflows at large k H, so only there
+        do[small] = 2.0 * E[small] * _sinh_minus(h[small])
     cpp = hE - E + 1.0
     crr = hE - E - 1.0
     ev = (cpp[:, None, None] * np.outer(up, up) + (1.0 - E)[:, None, None] * outer(uq, up)
