@@ -25,3 +25,13 @@ def write_between(page, marker: str, text: str) -> Path:
     pre, rest = body.split(a, 1)
     page.write_text(f"{pre}{a}\n{text}\n{b}{rest.split(b, 1)[1]}")
     return page
+
+
+def save_figure(fig, path) -> Path:
+    """A docs figure: tight layout, 110 dpi, written to ``path``; the figure closed."""
+    import matplotlib.pyplot as plt
+
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return Path(path)

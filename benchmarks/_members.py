@@ -61,13 +61,18 @@ def over_seeds(ms, key):
     return float(v.mean()), float(se)
 
 
-def run_parser(sub, out: str):
-    """The ``run`` subcommand's common options (``--out``, ``--jobs``, ``--strain``) on the
-    subparsers ``sub``; returns the parser for the study's own options."""
+def run_parser(sub, out: str, seeds=None, n=None):
+    """The ``run`` subcommand's common options (``--out``, ``--jobs``, ``--strain``; with ``seeds``
+    and ``n`` also ``--seeds`` and ``--n``, those the defaults) on the subparsers ``sub``; returns
+    the parser for the study's own options."""
     r = sub.add_parser("run")
     r.add_argument("--out", default=out)
     r.add_argument("--jobs", type=int, default=2)
     r.add_argument("--strain", type=float, default=50.0)
+    if seeds is not None:
+        r.add_argument("--seeds", type=int, nargs="+", default=list(seeds))
+    if n is not None:
+        r.add_argument("--n", type=int, default=n)
     return r
 
 

@@ -170,8 +170,9 @@ def figure(curves, path) -> None:
     b.set_ylabel("(eta - 1) / (5/2 phi)")
     b.legend(fontsize=8)
     b.set_title("simple cubic array in a pure strain")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    from _docs import save_figure
+
+    save_figure(fig, path)
 
 
 def main(quick: bool = False, docs: bool = False) -> None:

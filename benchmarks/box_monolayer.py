@@ -218,18 +218,17 @@ def figure(gs, result, path) -> None:
     b.set_xlabel("gammadot* = 6 pi mu a^2 gammadot / F0")
     b.set_ylabel("eta_r (slab 2a)")
     b.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    from _docs import save_figure
+
+    save_figure(fig, path)
 
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="cmd", required=True)
     sub.add_parser("convergence")
-    r = run_parser(sub, "box_monolayer_runs")
+    r = run_parser(sub, "box_monolayer_runs", SEEDS, N)
     r.add_argument("--rates", nargs="+", default=list(RATES))
-    r.add_argument("--seeds", type=int, nargs="+", default=list(SEEDS))
-    r.add_argument("--n", type=int, default=N)
     s = sub.add_parser("summary")
     s.add_argument("--out", default="box_monolayer_runs")
     s.add_argument("--skip", type=float, default=10.0)

@@ -190,17 +190,16 @@ def figure(result, path) -> None:
     b.set_xlabel("phi")
     b.set_ylabel("normal stress difference / (mu gammadot)")
     b.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    from _docs import save_figure
+
+    save_figure(fig, path)
 
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="cmd", required=True)
-    r = run_parser(sub, "box_shear_runs")
+    r = run_parser(sub, "box_shear_runs", SEEDS, N)
     r.add_argument("--phi", type=float, nargs="+", default=list(PHIS))
-    r.add_argument("--seeds", type=int, nargs="+", default=list(SEEDS))
-    r.add_argument("--n", type=int, default=N)
     s = sub.add_parser("summary")
     s.add_argument("--out", default="box_shear_runs")
     s.add_argument("--skip", type=float, default=10.0)
