@@ -194,18 +194,19 @@ def main(argv=None):
              "| check | measured | target | reference |", "|---|---|---|---|"]
     lines += [f"| {w} | {m} | {t} | {r} |" for w, m, t, r in rows]
     if not a.no_speed:
-        lines += ["", "| N | L / a | Heun step [s] | Cholesky of 11N [s] | ratio | far field (Ewald + inverse) | "
-                  "lubrication | solve | peak RSS [GiB] |", "|---|---|---|---|---|---|---|---|---|"]
+        keys = ("far_field", "inverse", "lubrication", "solve")
+        lines += ["", "| N | L / a | Heun step [s] | Cholesky of 11N [s] | ratio | " + " | ".join(keys) + " | the rest | "
+                  "peak RSS [GiB] |", "|---|---|---|---|---|" + "---|" * (len(keys) + 2)]
         for n, steps in ((100, 5), (500, 2)):
             s = speed(n, steps)
-            far = sum(v for k, v in s["parts"].items() if k.startswith("far"))
-            lub = sum(v for k, v in s["parts"].items() if "lub" in k or "near" in k)
-            sol = sum(v for k, v in s["parts"].items() if "solve" in k)
+            rest = s["step"] - sum(s["parts"].values())
+            cells = " | ".join(f"{s['parts'].get(k, 0.0):.3g} s ({s['parts'].get(k, 0.0) / s['chol']:.2f})" for k in keys)
             lines.append(f"| {n} | {s['L']:.2f} | {s['step']:.3g} | {s['chol']:.3g} | {s['step'] / s['chol']:.2f} | "
-                         f"{far:.3g} s | {lub:.3g} s | {sol:.3g} s | {s['rss']:.2f} |")
-        lines.append("")
-        lines.append("Parts per step as the model's own timers report them (their keys: "
-                     + ", ".join(sorted(s["parts"])) + ").")
+                         f"{cells} | {rest:.3g} s | {s['rss']:.2f} |")
+        lines += ["", "Per Heun step (two solves, each with its own Ewald build: the lattice moves), in seconds and (in "
+                  "brackets) in Choleskys of the 11N block; the parts are the model's own timers (" +
+                  ", ".join(sorted(s["parts"])) + "), the rest the pair searches, the overlap checks, the "
+                  "repulsion and the integrator."]
     lines.append(f"\n(one run, {time.perf_counter() - t_all:.0f} s)")
     text = "\n".join(lines)
     print(text)
