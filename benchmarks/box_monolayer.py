@@ -47,7 +47,7 @@ from _members import block_stats, launch, member_command, over_seeds, run_parser
 PHI_A = 0.4
 N = 25
 TAU = 227.0
-RATES = ("1", "10", "100", "1000", "10000", "hydro")
+RATES = ("1", "10", "100", "1000", "10000", "100000", "1000000", "hydro")
 SEEDS = (1, 2, 3)
 DT = 0.02
 KEYS = ("eta_stresslet",)

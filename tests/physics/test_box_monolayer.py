@@ -94,7 +94,7 @@ def test_random_layer_fraction_plane_and_gaps(layer):
     pos, radii, (L, Ly, Lz) = layer
     assert L == Ly and Lz == pytest.approx(3 * L, rel=1e-14)
     assert math.pi * np.sum(radii**2) / L**2 == pytest.approx(0.4, rel=1e-13)
-    assert np.all(pos[:, 2] == 0.5 * Lz)
+    assert np.all(pos[:, 2] == 0.0)  # z = 0: the mirror reduction applies
     assert (pos[:, :2] >= 0).all() and (pos[:, :2] < L).all()
     shifts = np.array(list(itertools.product((-1, 0, 1), repeat=2)), float) * L
     d = pos[None, :, None, :2] - pos[:, None, None, :2] + shifts[None, None]
@@ -172,3 +172,20 @@ def test_a_monolayer_run_stays_in_its_plane_and_records_the_slab_viscosity(tmp_p
     s = m.solve(np.asarray(r.positions)[k], Driving(strain=float(r.strains[k])))
     assert np.asarray(r.observables["eta_stresslet"])[k] == pytest.approx(box_observables(m, s)["eta_stresslet"],
                                                                             rel=1e-10)
+
+
+def test_the_mirror_reduction_of_a_layer_at_z_0_is_the_full_solve(layer):
+    """A layer at z = 0 takes the monolayer reduction ([numerics] symmetry = "auto": U_x, U_y,
+    Omega_z and the in-plane stresslet only); the same layer at z = Lz / 2 the full 11 unknowns per
+    sphere. The box lattice is mirror symmetric about either plane, so the two are one solve."""
+    pos, radii, (L, _, Lz) = layer
+    full = wallsd.Model(layer_scene(pos, radii, L, Lz))
+    p = np.array(pos)
+    p[:, 2] = 0.0
+    red = wallsd.Model(Scene.from_dict({"spheres": {"positions": p.tolist(), "radii": list(radii)},
+                                        "box": {"lengths": [L, L, Lz], "shear_rate": 1.0, "monolayer": True},
+                                        "lubrication": {"cutoff": 2.0}}))
+    assert red.dofs.symmetry == "monolayer" and full.dofs.symmetry == "none"
+    a, b = full.solve(), red.solve()
+    assert np.abs(a.velocities - b.velocities).max() < 1e-12 * np.abs(a.velocities).max()
+    assert np.abs(a.stresslets - b.stresslets).max() < 1e-12 * np.abs(a.stresslets).max()

@@ -23,7 +23,7 @@ image, wrap and pairs; no bounded coordinate; compressions shrink x, y and z ali
 0.45 with 100 spheres in under a second (tests/unit/test_box_suspensions.py);
 `box_suspension_scene` makes the scene of a ``[box]`` table in simple shear. The unbounded
 monolayer (``[box] monolayer = true``, `wallsd.scene.box`) starts from `random_box_monolayer`: the
-same machinery in the plane of shear (x and y periodic, z = Lz / 2), at an area fraction phi_A =
+same machinery in the plane of shear (x and y periodic, z = 0), at an area fraction phi_A =
 sum_i pi a_i^2 / (Lx Ly); `box_monolayer_scene` is its scene.
 
 Everything is drawn from ``numpy.random.default_rng(seed)``: the result is a deterministic
@@ -411,7 +411,8 @@ class _Plane:
 def random_box_monolayer(phi_area, lengths, *, n=None, radius=1.0, polydisperse=None, min_gap=1e-2, mc_sweeps=50,
                          lz_factor=3.0, seed=0):
     """Random non-overlapping monolayer at area fraction ``phi_area`` in the plane of shear of a
-    ``monolayer`` box (`wallsd.scene.box`): x and y periodic, all centres at z = Lz / 2.
+    ``monolayer`` box (`wallsd.scene.box`): x and y periodic, all centres at z = 0 (so that the mirror
+    reduction of ``[numerics] symmetry = "auto"`` applies: 6 unknowns per sphere instead of 11).
 
     The machinery of `wallsd.experiments.packings.random_monolayer` (a soft-disk quench with kicks,
     compressions of x and y alike if it jams, hard-disk Monte Carlo) asked of the box's plane.
@@ -429,7 +430,7 @@ def random_box_monolayer(phi_area, lengths, *, n=None, radius=1.0, polydisperse=
 
     Returns
     -------
-    positions : (n, 3) float [length], x in [0, Lx), y in [0, Ly), z = Lz / 2
+    positions : (n, 3) float [length], x in [0, Lx), y in [0, Ly), z = 0
     radii : (n,) float [length]
     lengths : (Lx, Ly, Lz) tuple of float [length], the box of the scene
 
@@ -480,7 +481,7 @@ def random_box_monolayer(phi_area, lengths, *, n=None, radius=1.0, polydisperse=
     if mc_sweeps:
         v = _hard_sphere_mc(rng, v, radii, plane, (), min_gap, mc_sweeps)
     positions = box.wrap(_embed(v))
-    positions[:, 2] = 0.5 * box.lengths[2]
+    positions[:, 2] = 0.0
     _verify(positions, radii, box, min_gap, 0.0, what)
     return positions, radii, box.lengths
 
