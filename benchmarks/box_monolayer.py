@@ -138,7 +138,10 @@ def member(path, skip, r_max, bins):
     strain = np.asarray(obs["strain"])
     keep = strain >= skip
     out = {"N": r.n_spheres, "L": r.box.lengths[0], "strain": float(read_checkpoint(path)[1]), "frames": int(keep.sum())}
-    if keep.sum() < 2:
+    if keep.sum() < 2:  # a short run (pure hydrodynamics stalls): its last two strain units as they are
+        eta = np.asarray(obs["eta_stresslet"])
+        end = strain[-1]
+        out["last"] = (float(eta[strain > end - 1].mean()), float(eta[(strain > end - 2) & (strain <= end - 1)].mean()))
         return out
     out.update(block_stats(obs, keep, KEYS))
     idx = np.nonzero(keep)[0]
@@ -152,7 +155,8 @@ def summary(args) -> None:
 
     out = Path(args.out)
     rows = {}
-    r_max, bins = 0.5 * side(N) * 0.999, 70
+    r_max = 0.5 * side(N) * 0.999  # below half the period: the uniform reference is exact
+    bins = np.concatenate([[0.0, 1.95], np.arange(2.0, 2.5, 0.025), np.arange(2.5, r_max, 0.1), [r_max]])
     for h5 in sorted(out.glob("*_n*_seed*.h5")):
         rows.setdefault(h5.stem.split("_")[0], []).append((h5.stem, member(h5, args.skip, r_max, bins)))
     order = [c for c in RATES if c in rows] + sorted(set(rows) - set(RATES))
@@ -164,7 +168,8 @@ def summary(args) -> None:
     result, gs, short = {}, {}, []
     for c in order:
         ms = [m for _, m in rows[c] if "eta_stresslet" in m]
-        short += [f"{s} (strain {m['strain']:.3g})" for s, m in rows[c] if "eta_stresslet" not in m]
+        short += [f"{s} (strain {m['strain']:.3g}: eta_r {m['last'][0]:.2f} over its last strain unit, "
+                  f"{m['last'][1]:.2f} over the one before)" for s, m in rows[c] if "eta_stresslet" not in m]
         if not ms:
             continue
         eta = over_seeds(ms, "eta_stresslet")
@@ -178,7 +183,7 @@ def summary(args) -> None:
         lines.append(f"| {label} | {rate} | {len(ms)} | {ms[0]['N']} | {result[c]['strain']:.3g} | "
                      f"{eta[0]:.3f} +- {eta[1]:.3f} | {g[k]:.2f} at {r[k]:.2f} a |")
     if short:
-        lines += ["", "No frames beyond the skip: " + ", ".join(short)]
+        lines += ["", "No frames beyond the skip (the run stopped before it): " + "; ".join(short) + "."]
     text = "\n".join(lines)
     print(text)
     if args.json:
@@ -199,7 +204,7 @@ def figure(gs, result, path) -> None:
     import matplotlib.pyplot as plt
 
     fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4))
-    for c in ("hydro", "10", "1000"):
+    for c in ("hydro", "1", "1000", "1000000"):
         if c in gs:
             a.plot(*gs[c], label="pure hydrodynamics" if c == "hydro" else f"repulsion, gammadot* = {c}")
     a.axhline(1.0, color="0.6", lw=0.8)

@@ -158,7 +158,7 @@ def summary(args):
 
     out = Path(args.out)
     rows, short = {}, []
-    for H in HEIGHTS:
+    for H in PERIODS:  # every height with run files (40: the narrow approach to the bulk)
         for seed in SEEDS:
             h5 = out / f"{name(H, seed)}.h5"
             if h5.exists():
