@@ -142,6 +142,10 @@ def member(path, skip, r_max, bins):
         eta = np.asarray(obs["eta_stresslet"])
         end = strain[-1]
         out["last"] = (float(eta[strain > end - 1].mean()), float(eta[(strain > end - 2) & (strain <= end - 1)].mean()))
+        idx = np.nonzero(strain >= 1.0)[0]
+        if len(idx):
+            pc = plane_pair_correlation(np.asarray(r.positions)[idx], [r.cell_at(int(k)) for k in idx], r_max, bins)
+            out["g"] = (pc.r, pc.pairs, pc.expected)
         return out
     out.update(block_stats(obs, keep, KEYS))
     idx = np.nonzero(keep)[0]
@@ -171,6 +175,9 @@ def summary(args) -> None:
         short += [f"{s} (strain {m['strain']:.3g}: eta_r {m['last'][0]:.2f} over its last strain unit, "
                   f"{m['last'][1]:.2f} over the one before)" for s, m in rows[c] if "eta_stresslet" not in m]
         if not ms:
+            part = [m for _, m in rows[c] if "g" in m]
+            if part:  # g(r) of the short runs from strain 1 to their stop
+                gs[c] = (part[0]["g"][0], sum(m["g"][1] for m in part) / sum(m["g"][2] for m in part))
             continue
         eta = over_seeds(ms, "eta_stresslet")
         r = ms[0]["g"][0]
@@ -206,7 +213,8 @@ def figure(gs, result, path) -> None:
     fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4))
     for c in ("hydro", "1", "1000", "1000000"):
         if c in gs:
-            a.plot(*gs[c], label="pure hydrodynamics" if c == "hydro" else f"repulsion, gammadot* = {c}")
+            a.plot(*gs[c], label="pure hydrodynamics (strain 1 to the stall)" if c == "hydro" and c not in result else
+                   "pure hydrodynamics" if c == "hydro" else f"repulsion, gammadot* = {c}")
     a.axhline(1.0, color="0.6", lw=0.8)
     a.set_xlabel("r / a")
     a.set_ylabel("g(r)")
