@@ -436,7 +436,7 @@ def random_box_monolayer(phi_area, lengths, *, n=None, radius=1.0, polydisperse=
 
     Examples
     --------
-    >>> pos, radii, L = random_box_monolayer(0.4, (14.0, 14.0), seed=1)   # 25 spheres, L = 14.0, Lz = 42.1
+    >>> pos, radii, L = random_box_monolayer(0.4, (14.0, 14.0), seed=1)   # 25 spheres, L = 14.01, Lz = 42.04
     """
     from ..scene.box import MONOLAYER_LZ
 
