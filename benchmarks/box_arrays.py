@@ -22,8 +22,8 @@ lubrication with the sphere's own images) against the exact values.
 from __future__ import annotations
 
 import sys
-sys.path.insert(0, __import__("os").path.dirname(__file__))
 import time
+from pathlib import Path
 
 import wallsd  # noqa: F401  (first, before numpy: OpenBLAS spin time, see wallsd/__init__.py)
 import numpy as np
@@ -183,10 +183,8 @@ def main(quick: bool = False, docs: bool = False) -> None:
 
         stamp = f"(benchmarks/box_arrays.py --docs, {time.strftime('%Y-%m-%d')}, commit {commit()})"
         write_between("docs/physics.md", "box_arrays", stamp + "\n\n" + text)
-        figure(curves, ROOT_DOCS / "box_arrays.png")
+        figure(curves, Path(__file__).resolve().parents[1] / "docs" / "box_arrays.png")
 
-
-ROOT_DOCS = __import__("pathlib").Path(__file__).resolve().parents[1] / "docs"
 
 if __name__ == "__main__":
     main("--quick" in sys.argv, "--docs" in sys.argv)

@@ -3,7 +3,7 @@ Brady & Bossis 1988, Figures 5 and 8): a monolayer at area fraction phi_A = 0.4 
 shear, periodic in x and y (Lees-Edwards), unbounded in z (``[box] monolayer = true``,
 `wallsd.scene.box`).
 
-    PYTHONPATH=. .venv/bin/python benchmarks/box_monolayer.py convergence
+    PYTHONPATH=. .venv/bin/python benchmarks/box_monolayer.py convergence [--docs]
     PYTHONPATH=. .venv/bin/python benchmarks/box_monolayer.py run [--out DIR] [--jobs 2] [--strain 30]
                                                                   [--rates hydro 1 10 100 1000 10000] [--seeds 1 2 3]
     PYTHONPATH=. .venv/bin/python benchmarks/box_monolayer.py summary [--out DIR] [--skip 10] [--docs]
@@ -74,9 +74,10 @@ def scene_dict(rate, seed, n, strain):
     return d
 
 
-def convergence(args) -> None:
-    import numpy as np
-
+def layer_solutions(factors):
+    """One start (N = 25 at phi_A = 0.4, seed 1) solved in boxes of Lz = f L for each f of
+    ``factors`` (lubrication, simple shear, the layer at z = Lz / 2: the full 11 unknowns per
+    sphere): (L, [(f, velocities, angular velocities, eta_r per slab 2a, seconds), ...])."""
     import wallsd
     from wallsd.analysis.rheology import box_observables
     from wallsd.experiments.suspensions import random_box_monolayer
@@ -84,7 +85,7 @@ def convergence(args) -> None:
 
     pos, radii, (L, _, _) = random_box_monolayer(PHI_A, (side(N), side(N)), n=N, seed=1)
     rows = []
-    for f in (1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 6.0):
+    for f in factors:
         p = pos.copy()
         p[:, 2] = 0.5 * f * L
         sc = Scene.from_dict({"spheres": {"positions": p.tolist(), "radii": radii.tolist()},
@@ -98,17 +99,30 @@ def convergence(args) -> None:
         if f < 2:  # per slab by hand below the product's Lz rule
             eta = 1.0 + (eta - 1.0) * f * L / 2.0
         rows.append((f, s.velocities, s.angular_velocities, eta, dt))
+    return L, rows
+
+
+def convergence(args) -> None:
+    import numpy as np
+
+    L, rows = layer_solutions((1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 6.0))
     _, U, W, E, _ = rows[-1]
-    print(f"\n# box_monolayer convergence {time.strftime('%Y-%m-%d')}: N = {N}, phi_A = {PHI_A}, L = {L:.3f} a, lubrication, "
-          "gammadot = 1; against Lz = 6 L\n")
-    print("| Lz / L | velocities: uniform part | the rest | angular velocities | eta_r (slab 2a) | diff | solve [s] |")
-    print("|---|---|---|---|---|---|---|")
+    lines = [f"(benchmarks/box_monolayer.py convergence, {time.strftime('%Y-%m-%d')}: N = {N}, phi_A = {PHI_A}, "
+             f"L = {L:.3f} a, lubrication, gammadot = 1; against Lz = 6 L; solve: one Model build and solve)", "",
+             "| Lz / L | velocities: uniform part | the rest | angular velocities | eta_r (slab 2a) | diff | solve [s] |",
+             "|---|---|---|---|---|---|---|"]
     for f, u, w, eta, dt in rows[:-1]:
         d = u - U
         mean = d.mean(axis=0)
-        print(f"| {f:g} | {np.abs(mean).max():.1e} | {np.abs(d - mean).max():.1e} | {np.abs(w - W).max():.1e} | "
-              f"{eta:.9f} | {eta - E:.1e} | {dt:.2f} |")
-    print(f"| 6 | | | | {E:.9f} | | {rows[-1][4]:.2f} |")
+        lines.append(f"| {f:g} | {np.abs(mean).max():.1e} | {np.abs(d - mean).max():.1e} | {np.abs(w - W).max():.1e} | "
+                     f"{eta:.9f} | {eta - E:.1e} | {dt:.2f} |")
+    lines.append(f"| 6 | | | | {E:.9f} | | {rows[-1][4]:.2f} |")
+    text = "\n".join(lines)
+    print(text)
+    if args.docs:
+        from _docs import write_between
+
+        write_between("docs/physics.md", "box_monolayer_lz", text)
 
 
 def run(args) -> None:
@@ -239,7 +253,7 @@ def figure(gs, result, path) -> None:
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="cmd", required=True)
-    sub.add_parser("convergence")
+    sub.add_parser("convergence").add_argument("--docs", action="store_true")
     r = run_parser(sub, "box_monolayer_runs", SEEDS, N)
     r.add_argument("--rates", nargs="+", default=list(RATES))
     s = sub.add_parser("summary")

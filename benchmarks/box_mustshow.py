@@ -123,21 +123,11 @@ def shear_checks():
 
 
 def monolayer():
-    from wallsd.analysis.rheology import box_observables
-    from wallsd.experiments.suspensions import random_box_monolayer
-    from wallsd.scene import Scene
+    from box_monolayer import layer_solutions
 
-    pos, radii, (L, _, _) = random_box_monolayer(0.4, (14.0, 14.0), n=25, seed=1)
-    out = {}
-    for f in (3.0, 6.0):
-        p = pos.copy()
-        p[:, 2] = 0.5 * f * L
-        m = wallsd.Model(Scene.from_dict({"spheres": {"positions": p.tolist()}, "lubrication": {"cutoff": 2.0},
-                                          "box": {"lengths": [L, L, f * L], "shear_rate": 1.0, "monolayer": True}}))
-        s = m.solve()
-        out[f] = (s.velocities, box_observables(m, s)["eta_stresslet"])
-    d = out[3.0][0] - out[6.0][0]
-    return np.abs(d - d.mean(axis=0)).max(), abs(out[3.0][1] - out[6.0][1])
+    _, ((_, u3, _, e3, _), (_, u6, _, e6, _)) = layer_solutions((3.0, 6.0))
+    d = u3 - u6
+    return np.abs(d - d.mean(axis=0)).max(), abs(e3 - e6)
 
 
 def speed(n, steps):

@@ -352,8 +352,13 @@ class PeriodicBox:
     def lattice(self) -> np.ndarray:
         """(3, 3) lattice vectors as rows [length]: the images of a point x are x + n @ lattice for
         integer triples n; the second row (delta, Ly, 0) carries the Lees-Edwards offset."""
+        return self._lattice_with(self.offset)
+
+    def _lattice_with(self, offset: float) -> np.ndarray:
+        """The lattice rows with ``offset`` [length] in the y row (the reduced `offset`, or the
+        unreduced strain Ly: the same lattice in another basis)."""
         A = np.diag(np.array(self.lengths, float))
-        A[1, 0] = self.offset
+        A[1, 0] = offset
         return A
 
     @property
@@ -404,14 +409,8 @@ class PeriodicBox:
         y row (gamma_t Ly, Ly, 0)), which moves continuously with the strain: the reduced `lattice`
         jumps by Lx when the offset wraps at gamma_t Ly = (k + 1/2) Lx, and its integers would then
         name another image."""
-        n = np.round((np.asarray(d, float) - raw) @ np.linalg.inv(self._sheared_lattice()))
-        return np.asarray(raw_new, float) + n @ new._sheared_lattice()
-
-    def _sheared_lattice(self) -> np.ndarray:
-        """The lattice with the unreduced offset gamma_t Ly in its y row (the same lattice as `lattice`)."""
-        A = np.diag(np.array(self.lengths, float))
-        A[1, 0] = self.strain * self.lengths[1]
-        return A
+        n = np.round((np.asarray(d, float) - raw) @ np.linalg.inv(self._lattice_with(self.strain * self.lengths[1])))
+        return np.asarray(raw_new, float) + n @ new._lattice_with(new.strain * new.lengths[1])
 
     def pairs(self, positions, radii, max_gap: float):
         """The near pairs of this box: (i, j, rvec, r, xi), ``rvec`` the vector from i to the image

@@ -58,17 +58,20 @@ def _lengths(value, k: int, where: str) -> list:
     return [float(x) for x in v]
 
 
-def _spheres(what, phi, named, fixed, n, radius, polydisperse, min_gap):
+def _spheres(what, phi, named, fixed, n, radius, polydisperse, min_gap, dim=3):
     """The spheres and the cell of a random start: ``n`` (from ``phi`` and the requested lengths
     when None), the radii, and the lengths ``named`` [(name, L), ...] (the periodic ones and a slab
     thickness) scaled by one factor so that ``sum (4/3) pi a^3 / (prod L x fixed) = phi`` exactly
-    (``fixed``: H between the walls, 1 in the box). SceneError for a fraction not below close
-    packing (also with the spheres grown by min_gap / 2) or a scaled length shorter than
+    (``fixed``: H between the walls, 1 in the box); with ``dim = 2`` the area fraction of a layer,
+    ``sum pi a^2 / prod L``. SceneError for a fraction not below close packing (of spheres, or of
+    disks in a layer; also with the spheres grown by min_gap / 2) or a scaled length shorter than
     2 (2 a_max + min_gap) (minimum-image pairs), naming the number of spheres that would do."""
+    measure, limit, kind = ((lambda r: 4.0 / 3.0 * math.pi * r**3), FCC_PACKING, "spheres") if dim == 3 else \
+        ((lambda r: math.pi * r**2), HEX_PACKING, "disks")
     phi = number(phi, f"{what}: phi", positive=True)
     min_gap = number(min_gap, f"{what}: min_gap", nonneg=True)
-    if phi >= FCC_PACKING:
-        raise SceneError(f"{what}: phi = {phi:g} is not below the close packing of spheres {FCC_PACKING:.4f}; "
+    if phi >= limit:
+        raise SceneError(f"{what}: phi = {phi:g} is not below the close packing of {kind} {limit:.4f}; "
                          "request a lower phi")
     names = [k for k, _ in named]
     L = np.array([x for _, x in named], float)
@@ -76,20 +79,20 @@ def _spheres(what, phi, named, fixed, n, radius, polydisperse, min_gap):
     if n is None and np.ndim(radius) > 0:
         n = len(np.ravel(radius))
     elif n is None:
-        v_mean = 4.0 / 3.0 * math.pi * float(np.mean(_radii(1000, radius, polydisperse, what) ** 3))
+        v_mean = float(np.mean(measure(_radii(1000, radius, polydisperse, what))))
         n = max(1, int(round(phi * V0 / v_mean)))
     n = number(n, f"{what}: n", integer=True, positive=True)
     if np.ndim(radius) > 0 and np.size(radius) != n:
         raise SceneError(f"{what}: n = {n} disagrees with the {np.size(radius)} radii given; pass n=None (the count "
                          "follows from the radii) or one radius per sphere")
     radii = _radii(n, radius, polydisperse, what)
-    vol = 4.0 / 3.0 * math.pi * float(np.sum(radii**3))
+    vol = float(np.sum(measure(radii)))
     L = L * (vol / phi / V0) ** (1.0 / len(L))
     amax = float(radii.max())
-    eff = 4.0 / 3.0 * math.pi * float(np.sum((radii + 0.5 * min_gap) ** 3)) / (float(np.prod(L)) * fixed)
-    if eff >= FCC_PACKING:
+    eff = float(np.sum(measure(radii + 0.5 * min_gap))) / (float(np.prod(L)) * fixed)
+    if eff >= limit:
         raise SceneError(f"{what}: phi = {phi:g} with the spheres grown by min_gap / 2 = {0.5 * min_gap:g} is "
-                         f"{eff:.6g}, not below the close packing of spheres {FCC_PACKING:.4f}; lower phi or min_gap")
+                         f"{eff:.6g}, not below the close packing of {kind} {limit:.4f}; lower phi or min_gap")
     need = 2.0 * (2.0 * amax + min_gap)
     k = int(np.argmin(L))
     if L[k] < need:
@@ -442,34 +445,15 @@ def random_box_monolayer(phi_area, lengths, *, n=None, radius=1.0, polydisperse=
 
     what = "random_box_monolayer"
     L0 = _lengths(lengths, 2, f"{what}: lengths (Lx, Ly)")
-    phi = number(phi_area, f"{what}: phi_area", positive=True)
-    min_gap = number(min_gap, f"{what}: min_gap", nonneg=True)
     mc_sweeps = number(mc_sweeps, f"{what}: mc_sweeps", integer=True, nonneg=True)
     seed = number(seed, f"{what}: seed", integer=True, nonneg=True)
     lz_factor = number(lz_factor, f"{what}: lz_factor", positive=True)
     if lz_factor < MONOLAYER_LZ:
         raise SceneError(f"{what}: lz_factor = {lz_factor:g}: expected >= {MONOLAYER_LZ:g} (the images of the layer "
                          "across z would couple; wallsd.scene.box)")
-    if n is None and np.ndim(radius) > 0:
-        n = len(np.ravel(radius))
-    elif n is None:
-        a2 = float(np.mean(_radii(1000, radius, polydisperse, what) ** 2))
-        n = max(1, int(round(phi * L0[0] * L0[1] / (math.pi * a2))))
-    n = number(n, f"{what}: n", integer=True, positive=True)
-    radii = _radii(n, radius, polydisperse, what)
-    area = math.pi * float(np.sum(radii**2))
-    f = math.sqrt(area / phi / (L0[0] * L0[1]))
-    Lx, Ly = L0[0] * f, L0[1] * f
-    eff = math.pi * float(np.sum((radii + 0.5 * min_gap) ** 2)) / (Lx * Ly)
-    if eff >= HEX_PACKING:
-        raise SceneError(f"{what}: phi_area = {phi:g} (with the disks grown by min_gap / 2: {eff:.6g}) is not below the "
-                         f"close packing of disks {HEX_PACKING:.4f}; request a lower phi_area or min_gap")
-    amax = float(radii.max())
-    need = 2.0 * (2.0 * amax + min_gap)
-    if min(Lx, Ly) < need:
-        more = math.ceil(n * (need / min(Lx, Ly)) ** 2)
-        raise SceneError(f"{what}: the plane ({Lx:.6g}, {Ly:.6g}) at phi_area = {phi:g} with n = {n} has a side shorter "
-                         f"than 2 (2 a_max + min_gap) = {need:.6g}; use more spheres (n >= {more})")
+    n, radii, (Lx, Ly) = _spheres(what, phi_area, tuple(zip(("Lx", "Ly"), L0)), 1.0, n, radius, polydisperse, min_gap,
+                                  dim=2)
+    phi, min_gap = float(phi_area), float(min_gap)
     box = PeriodicBox((Lx, Ly, lz_factor * max(Lx, Ly)))
     plane = _Plane(box)
     rng = np.random.default_rng(seed)
