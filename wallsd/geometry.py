@@ -13,6 +13,7 @@ checks, the analysis and the packings all use.
 
 from __future__ import annotations
 
+import threading
 from dataclasses import dataclass
 
 import numpy as np
@@ -42,15 +43,6 @@ def _wrapped(c, period):
     return c
 
 
-def _near(i, j, rvec, radii, max_gap: float):
-    """(i, j, rvec, r, xi) of the pairs whose scaled gap xi = (r - a_i - a_j) / a_mean is below
-    ``max_gap``, from candidate pairs (i, j) and their vectors ``rvec`` (P, 3) [length]."""
-    r = np.linalg.norm(rvec, axis=1)
-    xi = (r - radii[i] - radii[j]) / (0.5 * (radii[i] + radii[j]))
-    keep = xi < max_gap
-    return i[keep], j[keep], rvec[keep], r[keep], xi[keep]
-
-
 def _check_lengths(named, radii, where: str) -> None:
     """SceneError when a period ``named`` [(name, L or None)] is not longer than a sphere diameter
     2 a_max (a sphere would overlap its own periodic image)."""
@@ -61,6 +53,17 @@ def _check_lengths(named, radii, where: str) -> None:
                              f"overlap its own periodic image; enlarge {name} beyond {2 * amax:g}")
 
 
+#: The smallest scaled gap a pair search covers (the default lubrication cutoff): one search per
+#: configuration then serves the overlap checks, the repulsion and the lubrication (`pair_search`).
+SEARCH_GAP = 2.0
+#: Configurations whose pair search is kept (per thread): a Heun step meets three (its start, its
+#: trial point and the step's end, which is the next step's start).
+SEARCH_CACHE = 4
+_SEARCHES = threading.local()
+#: Searches done in this process (the cache's misses), for the benchmarks' "one search per configuration".
+SEARCH_COUNT = [0]
+
+
 def pair_search(positions, radii, max_gap: float, period: float | None = None, period_z: float | None = None,
                 *, period_y: float | None = None):
     """Pairs (i < j) whose scaled gap ``(r - a_i - a_j) / a_mean`` is below ``max_gap``, with
@@ -68,7 +71,11 @@ def pair_search(positions, radii, max_gap: float, period: float | None = None, p
     box: only with both others) where they are given.
 
     A `scipy.spatial.cKDTree` with ``boxsize`` in the periodic directions (and a box wider than
-    the spheres' spread plus the search reach in the others, so that nothing wraps there).
+    the spheres' spread plus the search reach in the others, so that nothing wraps there), out to
+    the scaled gap max(``max_gap``, `SEARCH_GAP`); the result is kept for the last `SEARCH_CACHE`
+    configurations (keyed by the positions', radii's and periods' exact values), so that the
+    overlap checks, the repulsion and the lubrication of one configuration share one search and
+    each takes its pairs below its own gap (issue 30). The arrays returned are fresh copies.
 
     Returns
     -------
@@ -77,14 +84,51 @@ def pair_search(positions, radii, max_gap: float, period: float | None = None, p
     r : (P,) float [length]
     xi : (P,) float, scaled gap [1]
     """
-    from scipy.spatial import cKDTree
-
-    positions = np.asarray(positions, float)
-    radii = np.asarray(radii, float)
-    amax = float(np.max(radii))
-    reach = 2.0 * amax + max_gap * amax
+    positions = np.ascontiguousarray(positions, dtype=float)
+    radii = np.ascontiguousarray(radii, dtype=float)
     if period_y is not None and (period is None or period_z is None):
         raise SceneError("pair_search: a period in y (the periodic box) needs periods in x and z too")
+    if period_z is not None and period is None:
+        raise SceneError("pair_search: a period in z needs a period in x too (the cell is periodic in x, or in x and z)")
+    key = (positions.shape, positions.tobytes(), radii.tobytes(), period, period_z, period_y)
+    cache = getattr(_SEARCHES, "entries", None)
+    if cache is None:
+        cache = _SEARCHES.entries = []
+    max_gap = float(max_gap)
+    for k, (kk, gap, found) in enumerate(cache):
+        if kk == key and gap >= max_gap:
+            if k:
+                cache.insert(0, cache.pop(k))
+            return _near(*found, max_gap)
+    gap = max(max_gap, SEARCH_GAP)
+    found = _search(positions, radii, gap, period, period_z, period_y)
+    SEARCH_COUNT[0] += 1
+    cache[:] = [c for c in cache if c[0] != key][:SEARCH_CACHE - 1]
+    cache.insert(0, (key, gap, found))
+    return _near(*found, max_gap)
+
+
+def _near(i, j, rvec, r, xi, max_gap: float):
+    """The pairs of a search (i, j, rvec, r, xi) whose scaled gap is below ``max_gap`` (copies)."""
+    keep = xi < max_gap
+    return i[keep], j[keep], rvec[keep], r[keep], xi[keep]
+
+
+def _gapped(i, j, rvec, radii, max_gap: float):
+    """(i, j, rvec, r, xi) of the pairs whose scaled gap xi = (r - a_i - a_j) / a_mean is below
+    ``max_gap``, from candidate pairs (i, j) and their vectors ``rvec`` (P, 3) [length]."""
+    r = np.linalg.norm(rvec, axis=1)
+    xi = (r - radii[i] - radii[j]) / (0.5 * (radii[i] + radii[j]))
+    keep = xi < max_gap
+    return i[keep], j[keep], rvec[keep], r[keep], xi[keep]
+
+
+def _search(positions, radii, max_gap, period, period_z, period_y):
+    """The cKDTree search of `pair_search` (no cache): (i, j, rvec, r, xi) below ``max_gap``."""
+    from scipy.spatial import cKDTree
+
+    amax = float(np.max(radii))
+    reach = 2.0 * amax + max_gap * amax
     if period is None and period_z is None:
         tree = cKDTree(positions)
     elif period_z is None:
@@ -94,8 +138,6 @@ def pair_search(positions, radii, max_gap: float, period: float | None = None, p
         span = float(p[:, 1:].max()) + 2.0 * reach + 1.0
         tree = cKDTree(p, boxsize=[period, span, span])
     else:
-        if period is None:
-            raise SceneError("pair_search: a period in z needs a period in x too (the cell is periodic in x, or in x and z)")
         p = positions - positions.min(axis=0) + 1.0
         box = [period, float(p[:, 1].max()) + 2.0 * reach + 1.0 if period_y is None else period_y, period_z]
         for k in ((0, 2) if period_y is None else (0, 1, 2)):
@@ -113,7 +155,7 @@ def pair_search(positions, radii, max_gap: float, period: float | None = None, p
         rvec[:, 2] = minimum_image(rvec[:, 2], period_z)
     if period_y is not None:
         rvec[:, 1] = minimum_image(rvec[:, 1], period_y)
-    return _near(i, j, rvec, radii, max_gap)
+    return _gapped(i, j, rvec, radii, max_gap)
 
 
 def counted_slab(positions, radii) -> float:
@@ -440,7 +482,7 @@ class PeriodicBox:
         q = p.copy()
         q[:, 0] -= tilt * q[:, 1]
         i, j, _, _, _ = pair_search(q, a, grow * (2.0 + max_gap) - 2.0, Lx, Lz, period_y=Ly)
-        return _near(i, j, self.minimum_image(p[j] - p[i]), a, max_gap)
+        return _gapped(i, j, self.minimum_image(p[j] - p[i]), a, max_gap)
 
     def _image_pairs(self, positions, radii, max_gap: float, reach: float):
         """All pairs (i, j, t) of sphere i and the image x_j + t of sphere j within ``reach``, i < j,
@@ -464,7 +506,7 @@ class PeriodicBox:
             out[1].append(jj[sel])
             out[2].append(v[sel])
         i, j, rvec = (np.concatenate(x) for x in out)
-        return _near(i.astype(np.int64), j.astype(np.int64), rvec.reshape(-1, 3), radii, max_gap)
+        return _gapped(i.astype(np.int64), j.astype(np.int64), rvec.reshape(-1, 3), radii, max_gap)
 
     def wall_gaps(self, positions: np.ndarray, radii: np.ndarray) -> np.ndarray:
         """(N, 0): the box has no walls (so a check over the wall gaps of a cell finds none)."""

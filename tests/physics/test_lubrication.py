@@ -289,3 +289,47 @@ def test_coplanar_pairs_invert_only_the_kept_parity_block(level):
     scale = np.abs(full).max(axis=(1, 2))[:, None, None]
     assert np.abs(red - full).max(axis=(1, 2)).max() < 1e-9 * scale.max()
     assert (np.abs(red - full) <= 1e-10 * scale).all()
+
+
+@pytest.mark.parametrize("level,symmetry,coplanar", [("FTS", "monolayer", True), ("FTS", "none", False),
+                                                     ("FT", "none", False), ("FT", "monolayer", True)])
+def test_fused_pair_kernel_equals_the_numpy_construction(level, symmetry, coplanar):
+    """`pair_corrections` (one numba pass: both two-sphere matrices, the kept block of the far field
+    inverted by Cholesky in the kernel) against R2B - (M2)^-1 built independently in numpy (the
+    exact resistance of tests/reference/two_sphere_numpy.py, the DBB87 pair mobility of
+    tests/reference/mobility_numpy.py, numpy's inverse), over unequal radii and gaps from 1e-6 to 2
+    mean radii, in 3D and in the plane (issue 30)."""
+    from tests.reference.mobility_numpy import grand_mobility_reference
+
+    rng = np.random.default_rng(7)
+    P = 24
+    x1 = rng.normal(size=(P, 3))
+    e = rng.normal(size=(P, 3))
+    if coplanar:
+        x1[:, 2] = 0.0
+        e[:, 2] = 0.0
+    e /= np.linalg.norm(e, axis=1)[:, None]
+    a1 = rng.uniform(0.5, 2.0, P)
+    a2 = a1 * rng.uniform(0.3, 3.0, P)
+    gap = 10 ** rng.uniform(-6, 0.3, P) * 0.5 * (a1 + a2)
+    x2 = x1 + e * (a1 + a2 + gap)[:, None]
+    d = DofMap(2, level, symmetry)
+    D = pair_corrections(x1, a1, x2, a2, d.local, level, coplanar=coplanar)
+    full = np.r_[0:6, 11:17] if level == "FT" else np.arange(22)
+    base = np.arange(6) if level == "FT" else np.arange(11)
+    pos = np.searchsorted(base, np.asarray(d.local))
+    sel = np.r_[pos, len(base) + pos]
+    for p in range(P):
+        s = 2 * np.linalg.norm(x2[p] - x1[p]) / (a1[p] + a2[p])
+        f1 = resistance_scalars(s, a2[p] / a1[p])
+        f2 = resistance_scalars(s, a1[p] / a2[p])
+        R = exact_resistance(x1[p], a1[p], x2[p], a2[p], f1, f2)[np.ix_(full, full)]
+        M = grand_mobility_reference(np.array([x1[p], x2[p]]), np.array([a1[p], a2[p]]))
+        M = M[np.ix_(full, full)]
+        if coplanar:  # the z-parity blocks decouple: invert the kept block only
+            ref = R[np.ix_(sel, sel)] - np.linalg.inv(M[np.ix_(sel, sel)])
+        else:
+            ref = (R - np.linalg.inv(M))[np.ix_(sel, sel)]
+        ref = 0.5 * (ref + ref.T)
+        err = np.abs(D[p] - ref).max() / np.abs(ref).max()
+        assert err < 1e-10, (p, s, err)

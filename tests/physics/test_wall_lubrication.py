@@ -230,3 +230,39 @@ def test_plane_resistance_positive_definite_at_every_gap():
     for eps in np.geomspace(1e-9, 10.0, 60):
         R = plane_resistance(1.0, float(eps), np.array([0.0, -1.0, 0.0]))
         assert np.linalg.eigvalsh(R).min() > 0, eps
+
+
+@pytest.mark.parametrize("level,symmetry", [("FTS", "monolayer"), ("FTS", "none"), ("FT", "none")])
+def test_wall_kernel_equals_the_numpy_composition(level, symmetry):
+    """`wall_blocks` (one numba pass over the near-wall items: Blake's far field, its inverse, its
+    scalars, the assembly) against the numpy composition of the module's reference functions:
+    sum over the walls within the cutoff of D (sum_k (f_plane - f_far)_k T_k(d)) D, symmetrised,
+    for unequal radii at gaps from 1e-7 to 2 radii from both walls (issue 30)."""
+    from wallsd.dofs import DofMap
+    from wallsd.walls.lubrication import _scale, wall_blocks
+
+    rng = np.random.default_rng(3)
+    N, H = 40, 9.0
+    a = rng.uniform(0.7, 1.5, N)
+    gap = a * 10 ** rng.uniform(-7, 0.3, N)
+    bottom = rng.random(N) < 0.5
+    y = np.where(bottom, a + gap, H - a - gap)
+    y[:4] = H / 2  # both walls within the cutoff
+    x = np.c_[rng.uniform(0, 60, N), y, np.zeros(N) if symmetry == "monolayer" else rng.uniform(0, 5, N)]
+    d = DofMap(N, level, symmetry)
+    cutoff = 4.0
+    spheres, blocks = wall_blocks(x, a, H, cutoff, d)
+    sel = np.asarray(d.local)
+    want = {}
+    for i in range(N):
+        for wall, e, dirn in ((0, (y[i] - a[i]) / a[i], (0.0, -1.0, 0.0)), (1, (H - y[i] - a[i]) / a[i], (0.0, 1.0, 0.0))):
+            if e < cutoff:
+                g = plane_scalars(e) - far_field_scalars(e)
+                R = np.tensordot(g, basis_tensors(dirn), axes=1)
+                D = _scale(a[i])
+                R = D[:, None] * R * D[None, :]
+                want[i] = want.get(i, 0.0) + 0.5 * (R + R.T)[np.ix_(sel, sel)]
+    assert sorted(want) == list(spheres)
+    for k, i in enumerate(spheres):
+        err = np.abs(blocks[k] - want[i]).max() / np.abs(want[i]).max()
+        assert err < 1e-10, (i, err)

@@ -111,3 +111,55 @@ def test_periodic_box_pairs_in_a_small_box_are_every_image():
     got = [(a, c, *np.round(v, 9)) for a, c, v in zip(i.tolist(), j.tolist(), rvec)]
     assert sorted(got) == sorted(want) and len(got) > 20
     assert np.allclose(b.wall_gaps(pos, radii).shape, (4, 0))
+
+
+def test_one_pair_search_serves_every_gap_of_a_configuration():
+    """`pair_search` searches once per configuration (out to SEARCH_GAP or the widest gap asked)
+    and hands each caller the pairs below its own gap: the same arrays as a search of its own;
+    copies (a caller that edits them leaves the cache as it was); a moved sphere, other radii or
+    another period is another configuration (issue 30)."""
+    from wallsd import geometry
+    from wallsd.geometry import _search, pair_search
+
+    rng = np.random.default_rng(2)
+    pos = np.c_[rng.uniform(0, 30, 80), rng.uniform(1, 19, 80), np.zeros(80)]
+    keep = [0]
+    for k in range(1, 80):
+        if np.all(np.linalg.norm(pos[keep] - pos[k], axis=1) > 2.01):
+            keep.append(k)
+    pos = pos[keep]
+    radii = np.ones(len(pos))
+    n0 = geometry.SEARCH_COUNT[0]
+    for gap in (0.0, 0.18, 1.0, 2.0, 0.5):
+        got = pair_search(pos, radii, gap, 30.0)
+        ref = _search(pos, radii, gap, 30.0, None, None)
+        for g, r in zip(got, ref):
+            assert np.array_equal(g, r)
+    assert geometry.SEARCH_COUNT[0] - n0 == 1
+    got = pair_search(pos, radii, 2.0, 30.0)
+    got[2][:] = 0.0  # the caller's copy
+    assert np.array_equal(pair_search(pos, radii, 2.0, 30.0)[2], _search(pos, radii, 2.0, 30.0, None, None)[2])
+    pair_search(pos, radii, 3.5, 30.0)  # wider than the search: a new one
+    assert geometry.SEARCH_COUNT[0] - n0 == 2
+    moved = pos.copy()
+    moved[3, 0] += 1e-12
+    pair_search(moved, radii, 1.0, 30.0)
+    pair_search(pos, 1.01 * radii, 1.0, 30.0)
+    pair_search(pos, radii, 1.0, 31.0)
+    assert geometry.SEARCH_COUNT[0] - n0 == 5
+
+
+def test_a_heun_step_searches_each_configuration_once():
+    """A solve asks the pair search for its checks, its repulsion and its lubrication, and the
+    integrator for its overlap checks; one search per distinct configuration (the step's start,
+    its trial point and its end)."""
+    from wallsd import geometry
+    from wallsd.dynamics.simulation import Simulation
+    from wallsd.experiments.couette import couette_cell
+
+    sc = couette_cell(12, 0.3, seed=3, repulsion=(0.01, 227.0), patch_size=2.0, steps=3, dt=0.2)
+    sim = Simulation(sc)
+    n0 = geometry.SEARCH_COUNT[0]
+    sim.run()
+    solves = sim.stats["solves"]
+    assert geometry.SEARCH_COUNT[0] - n0 <= solves + 1, (geometry.SEARCH_COUNT[0] - n0, solves)

@@ -24,7 +24,7 @@ YG11 YG12 YH11 YH12 XM11 XM12 YM11 YM12 ZM11 ZM12.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 from .mobility import _basis, _eps, condensed_projectors, pair_block_work, pair_scratch, self_block
 from .mobility import _delta as _dl
@@ -158,3 +158,87 @@ def scatter_pairs(D, ii, jj, m, R):
                 R[bi + r, bj + c] += D[p, r, m + c]
                 R[bj + r, bi + c] += D[p, m + r, c]
                 R[bj + r, bj + c] += D[p, m + r, m + c]
+
+
+@njit(cache=True)
+def _spd_inverse_small(A, n, L, out):
+    """``out[:n, :n] = A[:n, :n]^-1`` for a small symmetric positive definite A (Cholesky A = L L^T,
+    then L^-T L^-1), symmetric; returns False (out untouched) when A is not positive definite."""
+    for j in range(n):
+        d = A[j, j]
+        for k in range(j):
+            d -= L[j, k] * L[j, k]
+        if not d > 0.0:
+            return False
+        d = np.sqrt(d)
+        L[j, j] = d
+        for i in range(j + 1, n):
+            v = A[i, j]
+            for k in range(j):
+                v -= L[i, k] * L[j, k]
+            L[i, j] = v / d
+    # L^-1 in place of the lower triangle (column by column)
+    for j in range(n):
+        L[j, j] = 1.0 / L[j, j]
+        for i in range(j + 1, n):
+            v = 0.0
+            for k in range(j, i):
+                v -= L[i, k] * L[k, j]
+            L[i, j] = v / L[i, i]
+    # A^-1 = L^-T L^-1
+    for i in range(n):
+        for j in range(i, n):
+            v = 0.0
+            for k in range(j, n):
+                v += L[k, i] * L[k, j]
+            out[i, j] = v
+            out[j, i] = v
+    return True
+
+
+@njit(cache=True, parallel=True)
+def pair_corrections_kernel(x1s, a1s, x2s, a2s, f1s, f2s, keep, sel, D):
+    """``R2B - R2B_inf`` of P pairs in one pass (threads over chunks of pairs; each pair is written
+    by one thread, so the result does not depend on the thread count): the exact resistance and the
+    far-field mobility (22, 22) of each pair, the mobility's principal block on ``keep`` (indices
+    into the 22 full local components) inverted by Cholesky (symmetric), then the kept resistance
+    less that inverse, restricted to ``sel`` (indices into ``keep``) into D (P, len(sel),
+    len(sel)). Returns the index of a pair whose mobility block is not positive definite, or -1."""
+    P = x1s.shape[0]
+    nk = keep.shape[0]
+    ns = sel.shape[0]
+    chunk = 16
+    nchunks = (P + chunk - 1) // chunk
+    bad = np.full(nchunks, -1, dtype=np.int64)
+    for c in prange(nchunks):
+        R = np.empty((22, 22))
+        M = np.empty((22, 22))
+        Mk = np.empty((nk, nk))
+        Lw = np.zeros((nk, nk))
+        Rinf = np.empty((nk, nk))
+        dvec = np.empty(3)
+        for p in range(c * chunk, min(P, (c + 1) * chunk)):
+            r = 0.0
+            for i in range(3):
+                dvec[i] = x2s[p, i] - x1s[p, i]
+                r += dvec[i] * dvec[i]
+            r = np.sqrt(r)
+            for i in range(3):
+                dvec[i] /= r
+            exact_pair_resistance(dvec, a1s[p], a2s[p], f1s[p], f2s[p], R)
+            pair_far_field_mobility(x1s[p], a1s[p], x2s[p], a2s[p], M)
+            for i in range(nk):
+                for j in range(nk):
+                    Mk[i, j] = 0.5 * (M[keep[i], keep[j]] + M[keep[j], keep[i]])
+            if not _spd_inverse_small(Mk, nk, Lw, Rinf):
+                bad[c] = p
+                continue
+            for i in range(ns):
+                ki = sel[i]
+                for j in range(ns):
+                    kj = sel[j]
+                    D[p, i, j] = R[keep[ki], keep[kj]] - Rinf[ki, kj]
+    for c in range(nchunks):
+        if bad[c] >= 0:
+            return bad[c]
+    return -1

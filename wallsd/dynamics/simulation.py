@@ -170,7 +170,8 @@ class Simulation:
                     log.info(f"first solve done in {_time.perf_counter() - t_first:.3g} s; stepping")
                     first = False
                 self.stats["solves"] += 1
-                self._frame(sol)
+                with model.timings("output"):
+                    self._frame(sol)
                 new, h_done = self.integrator.step(velocity, self.state, sol.velocities, until=self._until(run.duration))
                 if self.integrator.name == "rk2":
                     short = short + 1 if h_done < run.dt * STALL_FRACTION else 0
@@ -183,9 +184,10 @@ class Simulation:
                 log.debug(f"step {new.step}: t = {new.time:.6g}, dt = {h_done:.4g}, far-field builds "
                           f"{model.far.builds - builds0}, rejected {self.stats.get('rejected_error', 0)} (error) + "
                           f"{self.stats.get('rejected_overlap', 0)} (overlap)")
-                ms = model.state_dict()
-                for w in self.writers:
-                    w.checkpoint(self.state, ms)
+                with model.timings("output"):
+                    ms = model.state_dict()
+                    for w in self.writers:
+                        w.checkpoint(self.state, ms)
             final = model.solve(self.state.positions, model.driving_at(self.state.time))
             self.last_solution = final
             self._frame(final)

@@ -13,9 +13,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._kernels.lubrication import batched_pairs, scatter_pairs
+from .._kernels.lubrication import pair_corrections_kernel, scatter_pairs
 from ..dofs import DofMap
-from ..errors import OverlapError, SceneError
+from ..errors import OverlapError, SceneError, SolverError
+from .linalg import UNPHYSICAL
 from ..forces import near_pairs
 from ..geometry import SlitCell
 
@@ -49,9 +50,6 @@ def pair_corrections(x1, a1, x2, a2, dofs_local: np.ndarray, level: str, *, copl
     s = 2.0 * r / (a1 + a2)
     f1 = np.ascontiguousarray(resistance_scalars(s, a2 / a1))
     f2 = f1 if np.array_equal(a1, a2) else np.ascontiguousarray(resistance_scalars(s, a1 / a2))
-    R2B = np.empty((P, 22, 22))
-    M2 = np.empty((P, 22, 22))
-    batched_pairs(x1, a1, x2, a2, f1, f2, R2B, M2)
     if level == "FT":
         keep22 = np.r_[0:6, 11:17]
     else:
@@ -62,14 +60,14 @@ def pair_corrections(x1, a1, x2, a2, dofs_local: np.ndarray, level: str, *, copl
     pos = np.searchsorted(base, full_local)
     nb = len(base)
     sel = np.r_[pos, nb + pos]
-    if coplanar:
-        keep22 = keep22[sel]
-    R2B = R2B[:, keep22][:, :, keep22]
-    M2 = M2[:, keep22][:, :, keep22]
-    Rinf = np.linalg.inv(M2)
-    Rinf = 0.5 * (Rinf + np.swapaxes(Rinf, 1, 2))
-    D = R2B - Rinf
-    return np.ascontiguousarray(D if coplanar else D[:, sel][:, :, sel])
+    if coplanar:  # invert only the kept block (exact: the z-parity blocks decouple)
+        keep22, sel = keep22[sel], np.arange(len(sel))
+    D = np.empty((P, len(sel), len(sel)))
+    bad = pair_corrections_kernel(x1, a1, x2, a2, f1, f2, keep22.astype(np.int64), sel.astype(np.int64), D)
+    if bad >= 0:
+        raise SolverError(f"the two-sphere far-field mobility of pair {bad} (of {P}) is not positive definite "
+                          f"(scaled distance {s[bad]:.6g}); {UNPHYSICAL}")
+    return D
 
 
 def lubrication_pairs(positions: np.ndarray, radii: np.ndarray, dofs: DofMap, cutoff: float,

@@ -132,7 +132,9 @@ class Driving:
 class Timings(dict):
     """Wall-clock seconds per phase of the solves of one model: far_field (M-infinity or the
     wall-corrected mobility), inverse (M^-1), lubrication (two-sphere), wall_lubrication, solve
-    (partitioned Cholesky). ``with timings("far_field"): ...`` adds to a phase."""
+    (partitioned Cholesky), forces (the external and interparticle forces), checks (the
+    configuration's checks and its pair search), and in a run (`wallsd.dynamics.Simulation`) output
+    (the writers). ``with timings("far_field"): ...`` adds to a phase."""
 
     def __call__(self, key: str):
         return _Timed(self, key)
@@ -473,7 +475,8 @@ class Model:
         u_inf, rot, strain = ambient
         om_inf = np.broadcast_to(rot, (n, 3))
         e_inf = np.broadcast_to(tensor_to_components(strain), (n, 5))
-        f_ext = self.external_forces(positions)
+        with self.timings("forces"):
+            f_ext = self.external_forces(positions)
         free = ~self.fixed
         V = dofs.pack(
             np.where(free[:, None], 0.0, s.velocities - u_inf),
@@ -530,7 +533,8 @@ class Model:
     def _solve(self, positions, driving) -> Solution:
         if self.box is not None:
             self.set_strain(0.0 if driving is None else driving.strain)
-        x = self.check_positions(self.scene.spheres.positions if positions is None else positions)
+        with self.timings("checks"):
+            x = self.check_positions(self.scene.spheres.positions if positions is None else positions)
         A = self._solver(x)
         if self.cell is None:
             U, Om, S, F, L, diag = self._core(x, A, self.ambient(x))

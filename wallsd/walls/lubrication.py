@@ -45,10 +45,12 @@ import numpy as np
 
 from .._kernels.lubrication import _row_blocks
 from .._kernels.mobility import _basis
+from .._kernels.wall import wall_items
 from ..hydro.blake import one_wall_self_mobility_unit
 from ..dofs import DofMap
 from ..geometry import SlitCell
-from ..errors import OverlapError
+from ..errors import OverlapError, SolverError
+from ..hydro.linalg import UNPHYSICAL
 from ..hydro.spherewall import FUNCTION_NAMES
 
 #: Order of the scalar functions.
@@ -219,17 +221,27 @@ def wall_blocks(positions, radii, height: float, cutoff: float, dofs: DofMap):
     if len(ii) == 0:
         return np.zeros(0, np.int64), np.zeros((0, m, m))
     a = np.asarray(radii, float)
-    sel = np.asarray(dofs.local)
-    # one vectorised evaluation for every (sphere, wall) item, then the per-sphere superposition
-    f, ff = _plane_and_far_scalars(eps)
-    spheres, inv = np.unique(ii, return_inverse=True)
-    dR = np.zeros((len(spheres), 11, 11))
-    for w, d in ((0, (0.0, -1.0, 0.0)), (1, (0.0, 1.0, 0.0))):
-        k = ww == w
-        if k.any():
-            np.add.at(dR, inv[k], _assemble(f[k] - ff[k], a[ii[k]], d))
-    dR = dR[:, sel][:, :, sel]
-    return spheres.astype(np.int64), 0.5 * (dR + np.swapaxes(dR, 1, 2))
+    spheres, slot = np.unique(ii, return_inverse=True)
+    out = np.zeros((len(spheres), m, m))
+    bad = wall_items(np.ascontiguousarray(eps, float), np.ascontiguousarray(a[ii]), ww.astype(np.int64),
+                     slot.astype(np.int64), np.ascontiguousarray(plane_scalars(eps)), _projector(_WALL_D[0])[1],
+                     _wall_tensors(), np.asarray(dofs.local, np.int64), out)
+    if bad >= 0:
+        raise SolverError(f"the one-wall far field of sphere {ii[bad]} (scaled wall gap {eps[bad]:.3g}) is not "
+                          f"positive definite; {UNPHYSICAL}")
+    return spheres.astype(np.int64), out
+
+
+#: The directions from a sphere towards the bottom and the top wall.
+_WALL_D = ((0.0, -1.0, 0.0), (0.0, 1.0, 0.0))
+_WALL_T = []
+
+
+def _wall_tensors() -> np.ndarray:
+    """(2, 11, 11, 11): `basis_tensors` of the bottom and the top wall."""
+    if not _WALL_T:
+        _WALL_T.append(np.ascontiguousarray(np.stack([basis_tensors(d) for d in _WALL_D])))
+    return _WALL_T[0]
 
 
 def wall_correction(positions, radii, height: float, cutoff: float, dofs: DofMap,
