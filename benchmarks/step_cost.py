@@ -123,6 +123,8 @@ def main(argv=None):
     ap.add_argument("--n", type=int, nargs="+", default=[49, 200, 400, 1000])
     ap.add_argument("--steps", type=int, default=None, help="steps timed per row (default: by N)")
     ap.add_argument("--load", action="store_true", help="one CPU-bound process beside the run")
+    ap.add_argument("--threads", type=int, default=None,
+                    help="compute with this many threads (default: as `wallsd run` chooses)")
     ap.add_argument("--repeat", type=int, default=3, help="timed blocks per row, the fastest reported")
     a = ap.parse_args(argv)
     n_threads, why = _threads.choose()
@@ -131,6 +133,8 @@ def main(argv=None):
         load = subprocess.Popen([sys.executable, "-c", "while True: pass"])
         time.sleep(1.0)
         n_threads, why = _threads.choose()
+    if a.threads:
+        n_threads, why = a.threads, "--threads"
     _threads.apply(n_threads)
     rows = []
     try:

@@ -76,3 +76,13 @@ def assert_split_run_resumes_exactly(tmp_path, scene_text: str, output: str, fir
         assert np.array_equal(a["frames/time"][...], b["frames/time"][...])
         assert np.array_equal(a["frames/positions"][...], b["frames/positions"][...])
     return tmp_path / "full.h5", tmp_path / output
+
+
+def pytest_configure(config):
+    """In a parallel run (pytest-xdist, one worker process per core: the README's test command),
+    each worker computes on one thread: numba's pool and the BLAS (`wallsd._threads.apply`), so
+    that the workers do not fight over the cores (tests that compare thread counts set their own)."""
+    if os.environ.get("PYTEST_XDIST_WORKER"):
+        from wallsd import _threads
+
+        _threads.apply(1)

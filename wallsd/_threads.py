@@ -13,6 +13,16 @@ The numba kernels give the same result on any number of threads.
 
 ``WALLSD_THREADS`` (a positive integer, or ``auto``, the default) overrides the choice for a
 whole process; from Python, `apply` sets a count (`wallsd run` calls it before building the model).
+
+During a run the load may change (a job starts beside it, or ends): `Follower` looks every few
+seconds, from the run's own loop, at how many cores the other processes kept busy since its last
+look, and sets numba's threads to the cores they leave free, never more than the run's count
+(issue 30: a run that started on two idle cores and then shares them with one CPU-bound process
+would otherwise wait in every parallel region for the thread that is not running). Only numba's
+threads follow: its kernels give the same numbers on any count (tested), so a run's arithmetic
+does not depend on the load history; the BLAS keeps the run's count (its round-off depends on
+it), and problems under `wallsd.hydro.linalg.SMALL_BLAS_N` unknowns run the BLAS on one thread
+anyway. ``WALLSD_THREADS`` set to a number fixes the count: nothing follows.
 """
 
 from __future__ import annotations
@@ -20,7 +30,7 @@ from __future__ import annotations
 import os
 import time
 
-__all__ = ["cores", "other_busy_cores", "choose", "apply", "current", "from_environment"]
+__all__ = ["cores", "other_busy_cores", "choose", "apply", "current", "from_environment", "Follower"]
 
 _CURRENT: int | None = None
 _LIMITER = None
@@ -116,3 +126,71 @@ def apply(n: int) -> int:
 def current() -> int | None:
     """The thread count set by `apply`, None before."""
     return _CURRENT
+
+
+def _numba_threads(n: int) -> None:
+    import numba
+
+    numba.set_num_threads(max(1, min(int(n), int(numba.config.NUMBA_NUM_THREADS))))
+
+
+class Follower:
+    """numba's thread count following the load during a run (module docstring).
+
+    ``poll()`` is called once per step by the run's loop; every ``interval`` seconds it compares
+    /proc/stat and this process's CPU time with those of its last look (no sleep, no thread of
+    its own), and sets numba's threads to the cores left free by the other processes, between 1
+    and ``ceiling`` (the run's count, `current`). Returns the new count when it changed, else
+    None. Inactive (``active`` False) when the count is fixed by ``WALLSD_THREADS``, when no count
+    was set by `apply` (a library caller's own numba settings are left alone) or when it is 1.
+    """
+
+    def __init__(self, ceiling: int | None = None, interval: float = 2.0):
+        self.ceiling = current() if ceiling is None else int(ceiling)
+        self.interval = float(interval)
+        self.active = bool(self.ceiling and self.ceiling > 1 and from_environment() is None)
+        self.threads = self.ceiling
+        self.changes = 0
+        self._last = self._sample() if self.active else None
+        self._next = time.monotonic() + self.interval
+
+    @staticmethod
+    def _sample():
+        st = _stat_jiffies()
+        t = os.times()
+        return None if st is None else (st, t.user + t.system, time.monotonic())
+
+    def others_busy(self, a, b) -> float | None:
+        """Cores the other processes kept busy between the samples ``a`` and ``b``."""
+        (busy0, tot0), own0, w0 = a
+        (busy1, tot1), own1, w1 = b
+        if tot1 <= tot0 or w1 <= w0:
+            return None
+        n_all = os.cpu_count() or 1
+        return max(0.0, (busy1 - busy0) / (tot1 - tot0) * n_all - (own1 - own0) / (w1 - w0))
+
+    def poll(self) -> int | None:
+        if not self.active or self._last is None or time.monotonic() < self._next:
+            return None
+        self._next = time.monotonic() + self.interval
+        now = self._sample()
+        if now is None:
+            self.active = False
+            return None
+        busy = self.others_busy(self._last, now)
+        self._last = now
+        if busy is None:
+            return None
+        free = max(1, min(self.ceiling, int(round(cores() - min(busy, cores())))))
+        if free == self.threads:
+            return None
+        self.threads = free
+        self.changes += 1
+        _numba_threads(free)
+        return free
+
+    def restore(self) -> None:
+        """numba's threads back to the run's count (at the end of a run)."""
+        if self.active and self.threads != self.ceiling:
+            _numba_threads(self.ceiling)
+            self.threads = self.ceiling

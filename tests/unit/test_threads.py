@@ -86,3 +86,57 @@ def test_a_run_records_its_thread_count_and_resume_reuses_it(tmp_path, monkeypat
         import numba
 
         _threads.apply(numba.config.NUMBA_NUM_THREADS)
+
+
+def test_the_follower_counts_the_other_processes_and_sets_numbas_threads(monkeypatch):
+    """`Follower.poll` from two samples of /proc/stat and the process's own CPU time: the cores the
+    others kept busy, the threads they leave free (between 1 and the run's count), numba set to
+    them; nothing before `interval` has passed; inactive with WALLSD_THREADS or a count of 1."""
+    import os
+
+    import numba
+
+    monkeypatch.setattr(_threads, "cores", lambda: 2)
+    monkeypatch.setattr(os, "cpu_count", lambda: 2)
+    samples = iter([((0, 0), 0.0, 0.0),          # at the start
+                    ((100, 200), 0.0, 1.0),      # one core busy, not ours: one thread left
+                    ((150, 400), 1.0, 2.0),      # half a core busy in all, all of it ours: two
+                    ((250, 600), 1.0, 3.0)])     # one core busy, ours idle: one again
+    monkeypatch.setattr(_threads.Follower, "_sample", staticmethod(lambda: next(samples)))
+    monkeypatch.delenv("WALLSD_THREADS", raising=False)
+    n0 = numba.get_num_threads()
+    try:
+        f = _threads.Follower(2, interval=0.0)
+        assert f.active
+        assert f.poll() == 1 and numba.get_num_threads() == 1
+        assert f.poll() == min(2, numba.config.NUMBA_NUM_THREADS) and f.threads == 2
+        assert f.poll() == 1 and f.changes == 3
+        f.restore()
+        assert numba.get_num_threads() == min(2, numba.config.NUMBA_NUM_THREADS)
+    finally:
+        numba.set_num_threads(n0)
+    samples = iter([((0, 0), 0.0, 0.0), ((100, 200), 0.0, 1.0)])
+    assert _threads.Follower(2, interval=5.0).poll() is None  # one second after the start: too early
+    monkeypatch.setenv("WALLSD_THREADS", "2")
+    assert not _threads.Follower(2).active
+    monkeypatch.delenv("WALLSD_THREADS")
+    assert not _threads.Follower(1).active
+
+
+def test_the_follower_drops_a_thread_when_a_process_takes_a_core(monkeypatch):
+    """With a CPU-bound process started beside it, the next look leaves one thread."""
+    import numba
+
+    monkeypatch.delenv("WALLSD_THREADS", raising=False)
+    if _threads.cores() < 2 or numba.config.NUMBA_NUM_THREADS < 2:
+        pytest.skip("needs two cores")
+    n0 = numba.get_num_threads()
+    f = _threads.Follower(2, interval=0.2)
+    burner = subprocess.Popen([sys.executable, "-c", "while True: pass"])
+    try:
+        time.sleep(0.8)
+        assert f.poll() == 1 and numba.get_num_threads() == 1
+    finally:
+        burner.kill()
+        burner.wait()
+        numba.set_num_threads(n0)

@@ -17,6 +17,7 @@ import numpy as np
 
 from ..analysis.rheology import box_observables as _box_rheology
 from ..analysis.rheology import observables as _rheology
+from .. import _threads
 from ..errors import OverlapError
 from ..model.model import Model, Solution
 from .integrate import State, make_integrator
@@ -154,6 +155,7 @@ class Simulation:
             return model.solve(p, model.driving_at(t, left=True)).velocities
 
         model.timings.clear()
+        follower = _threads.Follower()  # numba's threads follow the load (wallsd._threads)
         builds0 = model.far.builds
         step0 = self.state.step
         t_start = _time.perf_counter()
@@ -181,6 +183,9 @@ class Simulation:
                             f"dt x {STALL_FRACTION:g} (spheres pressed against each other or a wall down to the "
                             f"gap floor); {self._advice}")
                 self.state = new
+                changed = follower.poll()
+                if changed is not None:
+                    log.info(f"the load changed: computing with {changed} thread(s) from t = {new.time:.6g}")
                 log.debug(f"step {new.step}: t = {new.time:.6g}, dt = {h_done:.4g}, far-field builds "
                           f"{model.far.builds - builds0}, rejected {self.stats.get('rejected_error', 0)} (error) + "
                           f"{self.stats.get('rejected_overlap', 0)} (overlap)")
@@ -192,6 +197,8 @@ class Simulation:
             self.last_solution = final
             self._frame(final)
         finally:
+            follower.restore()
+            self.stats["thread_changes"] = follower.changes
             counts = {k: int(self.stats.get(k, 0)) for k in ("solves", "rejected_error", "rejected_overlap")}
             counts["steps"] = int(self.state.step - step0)
             counts["far_field_builds"] = int(model.far.builds - builds0)
