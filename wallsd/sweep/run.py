@@ -1,8 +1,9 @@
 """Running a sweep: every member, in local worker processes or on a Dask cluster, then the summary.
 
-Local worker processes (``spawn`` start; ``OMP/OPENBLAS/MKL/NUMBA_NUM_THREADS=1`` in the
-workers, so that they do not oversubscribe the cores and compute bit for bit what a Dask worker
-computes, whose nanny sets the same; the rest of the environment, e.g. ``NUMBA_CACHE_DIR``, is
+Local worker processes (``spawn`` start; ``OMP/OPENBLAS/MKL_NUM_THREADS=1`` in the workers, so
+that they compute bit for bit what a Dask worker computes, whose nanny sets the same, and
+``NUMBA_NUM_THREADS`` the usable cores / workers, so that they do not oversubscribe the cores and
+a single worker still uses them all: numba's kernels give the same numbers on any count; the rest of the environment, e.g. ``NUMBA_CACHE_DIR``, is
 inherited); ``processes = 0`` runs the members one after another in this process (no isolation;
 the calling process's BLAS threads apply, which changes results at round-off level, ~1e-15).
 With a scheduler address the same member function (`run_member`) is mapped over a Dask
@@ -32,16 +33,19 @@ _THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "N
 
 
 class _ThreadEnvironment:
-    """Set the thread-count variables for worker processes started inside (restored after)."""
+    """Set the thread-count variables for worker processes started inside (restored after): one
+    BLAS (and OpenMP) thread, and ``numba`` threads for numba's pool (its kernels give the same
+    numbers on any count, so this does not change a member's results)."""
 
-    def __init__(self, threads: int):
+    def __init__(self, threads: int, numba: int | None = None):
         self.threads = str(threads)
+        self.numba = str(threads if numba is None else max(1, int(numba)))
         self.saved = {}
 
     def __enter__(self):
         for k in _THREAD_VARS:
             self.saved[k] = os.environ.get(k)
-            os.environ[k] = self.threads
+            os.environ[k] = self.numba if k == "NUMBA_NUM_THREADS" else self.threads
         return self
 
     def __exit__(self, *exc):
@@ -62,10 +66,11 @@ def _pool_round(specs, processes: int, on_record, fn) -> list:
     broken = []
     # spawn: a fresh interpreter per worker (safe with numba's and BLAS's threads); the workers
     # are started during submit, so they inherit the thread settings (and NUMBA_CACHE_DIR etc.).
-    # One thread each, as in a Dask worker (its nanny sets OMP/MKL/OPENBLAS_NUM_THREADS=1): the
+    # One BLAS thread each, as in a Dask worker (its nanny sets OMP/MKL/OPENBLAS_NUM_THREADS=1): the
     # BLAS thread count changes results at round-off level, and a sweep should not depend on where
-    # it ran.
-    with _ThreadEnvironment(1):
+    # it ran. numba's pool gets the cores / workers (issue 30: `-j 1` on two cores computes its
+    # parallel kernels on both; its numbers do not depend on the count).
+    with _ThreadEnvironment(1, numba=cores() // max(1, processes)):
         ex = ProcessPoolExecutor(max_workers=processes, mp_context=multiprocessing.get_context("spawn"))
         try:
             futures = {ex.submit(fn, spec): spec for spec in specs}
