@@ -90,6 +90,11 @@ def pair_search(positions, radii, max_gap: float, period: float | None = None, p
         raise SceneError("pair_search: a period in y (the periodic box) needs periods in x and z too")
     if period_z is not None and period is None:
         raise SceneError("pair_search: a period in z needs a period in x too (the cell is periodic in x, or in x and z)")
+    # the search sees the positions wrapped into the cell (its pairs and minimum-image vectors
+    # are the same for any periodic images of the spheres): a configuration and its wrapped copy
+    # (the integrator's step end, the next solve's start) share one search, and the result does
+    # not depend on which of them was searched first
+    positions = _wrapped_all(positions, period, period_y, period_z)
     key = (positions.shape, positions.tobytes(), radii.tobytes(), period, period_z, period_y)
     cache = getattr(_SEARCHES, "entries", None)
     if cache is None:
@@ -106,6 +111,17 @@ def pair_search(positions, radii, max_gap: float, period: float | None = None, p
     cache[:] = [c for c in cache if c[0] != key][:SEARCH_CACHE - 1]
     cache.insert(0, (key, gap, found))
     return _near(*found, max_gap)
+
+
+def _wrapped_all(positions, period, period_y, period_z):
+    """``positions`` wrapped into [0, L) in each periodic direction (x, y, z; None: not periodic)."""
+    if period is None and period_y is None and period_z is None:
+        return positions
+    p = positions.copy()
+    for k, L in enumerate((period, period_y, period_z)):
+        if L is not None:
+            p[:, k] = _wrapped(p[:, k], L)
+    return p
 
 
 def _near(i, j, rvec, r, xi, max_gap: float):
