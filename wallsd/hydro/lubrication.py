@@ -14,6 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from .._kernels.lubrication import pair_corrections_kernel, scatter_pairs
+from .._kernels.plane import PLANE_LOCAL, plane_pair_corrections
 from ..dofs import DofMap
 from ..errors import OverlapError, SceneError, SolverError
 from .linalg import UNPHYSICAL
@@ -50,6 +51,21 @@ def pair_corrections(x1, a1, x2, a2, dofs_local: np.ndarray, level: str, *, copl
     s = 2.0 * r / (a1 + a2)
     f1 = np.ascontiguousarray(resistance_scalars(s, a2 / a1))
     f2 = f1 if np.array_equal(a1, a2) else np.ascontiguousarray(resistance_scalars(s, a1 / a2))
+    loc = np.asarray(dofs_local, np.int64)
+    if coplanar and np.isin(loc, PLANE_LOCAL).all():  # in each pair's own frame (`wallsd._kernels.plane`)
+        D = np.empty((P, 2 * len(loc), 2 * len(loc)))
+        bad = plane_pair_corrections(x1, a1, x2, a2, f1, f2, np.searchsorted(PLANE_LOCAL, loc).astype(np.int64), D)
+    else:
+        D, bad = _general_corrections(x1, a1, x2, a2, f1, f2, loc, level, coplanar)
+    if bad >= 0:
+        raise SolverError(f"the two-sphere far-field mobility of pair {bad} (of {P}) is not positive definite "
+                          f"(scaled distance {s[bad]:.6g}); {UNPHYSICAL}")
+    return D
+
+
+def _general_corrections(x1, a1, x2, a2, f1, f2, dofs_local, level, coplanar):
+    """(D, bad) of `pair_corrections` by the general kernel (any directions)."""
+    P = len(a1)
     if level == "FT":
         keep22 = np.r_[0:6, 11:17]
     else:
@@ -64,10 +80,7 @@ def pair_corrections(x1, a1, x2, a2, dofs_local: np.ndarray, level: str, *, copl
         keep22, sel = keep22[sel], np.arange(len(sel))
     D = np.empty((P, len(sel), len(sel)))
     bad = pair_corrections_kernel(x1, a1, x2, a2, f1, f2, keep22.astype(np.int64), sel.astype(np.int64), D)
-    if bad >= 0:
-        raise SolverError(f"the two-sphere far-field mobility of pair {bad} (of {P}) is not positive definite "
-                          f"(scaled distance {s[bad]:.6g}); {UNPHYSICAL}")
-    return D
+    return D, bad
 
 
 def lubrication_pairs(positions: np.ndarray, radii: np.ndarray, dofs: DofMap, cutoff: float,

@@ -39,7 +39,8 @@ from functools import lru_cache
 
 import numpy as np
 
-from .._kernels.slit import KMAX, QMAX, node_count, window_size
+from .._kernels.plane import PLANE_LOCAL, plane_sphere_sphere
+from .._kernels.slit import KMAX, QMAX, assemble_sphere_sphere, node_count, window_size
 
 #: Gauss nodes used at most per pair and the largest q before the window widens (the rules
 #: themselves are the kernels', `wallsd._kernels.slit.node_count` and `window_size`).
@@ -149,3 +150,20 @@ def image_rules(period: float, reach: float, images: int = 0) -> ImageRules:
     n_gauge = max(2, int(math.ceil(reach / L)))
     gauge = 2.0 * sum(1.0 / j for j in range(1, n_gauge + 1)) / L / (8.0 * math.pi)
     return ImageRules(L, int(images), nodes, weights, gauge)
+
+
+def periodic_sphere_blocks(positions, radii, local, ir: ImageRules, out: np.ndarray) -> np.ndarray:
+    """``out`` (n m, n m) = the spheres' x-periodic DBB87 blocks by the image rules ``ir``
+    (`wallsd._kernels.slit.assemble_sphere_sphere`), in the full local components ``local`` (m);
+    for a monolayer (every centre at one z, the components among `PLANE_LOCAL`) each image's block
+    in its pair's frame (`wallsd._kernels.plane.plane_sphere_sphere`: the same numbers to round-off,
+    about a quarter of the work)."""
+    pos = np.ascontiguousarray(positions, float)
+    rad = np.ascontiguousarray(radii, float)
+    loc = np.asarray(local, np.int64)
+    if len(pos) and np.all(pos[:, 2] == pos[0, 2]) and np.isin(loc, PLANE_LOCAL).all():
+        kept = np.searchsorted(PLANE_LOCAL, loc).astype(np.int64)
+        plane_sphere_sphere(pos, rad, kept, ir.period, ir.images, ir.nodes, ir.weights, ir.gauge, out)
+    else:
+        assemble_sphere_sphere(pos, rad, loc, ir.period, ir.images, ir.nodes, ir.weights, ir.gauge, out)
+    return out

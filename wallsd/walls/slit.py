@@ -30,8 +30,7 @@ from functools import cached_property
 import numpy as np
 import scipy.linalg as sla
 
-from .._kernels.slit import (assemble_patch_columns, assemble_patch_patch, assemble_sphere_patch,
-                             assemble_sphere_sphere)
+from .._kernels.slit import (assemble_patch_columns, assemble_patch_patch, assemble_sphere_patch)
 from . import cache
 from ..dofs import DofMap
 from ..errors import MeshError, SolverError
@@ -39,7 +38,7 @@ from ..geometry import SlitCell
 from ..hydro.linalg import cholesky_upper, matmul, tiled_for
 from .circulant import Columns, columns_of, even_system, full_system
 from .far import FarBorder, FarRegion, border
-from .images import ImageRules, image_rules
+from .images import ImageRules, image_rules, periodic_sphere_blocks
 from .mesh import PatchMesh, graded_edges, strip_mesh
 
 #: Factored patch systems up to this size are cached on disk (`wallsd.diskcache`; the folder bound
@@ -471,11 +470,7 @@ def sphere_patch_block(positions: np.ndarray, radii: np.ndarray, dofs: DofMap, w
 def sphere_sphere_block(positions: np.ndarray, radii: np.ndarray, dofs: DofMap, walls: SlitWalls) -> np.ndarray:
     """(ns, ns) the x-periodic free-space DBB87 blocks of the spheres (exact image sums, the same
     gauge as the patches)."""
-    ir = walls.image_rules
-    out = np.zeros((dofs.size, dofs.size))
-    assemble_sphere_sphere(np.ascontiguousarray(positions, float), np.ascontiguousarray(radii, float), dofs.local,
-                           ir.period, ir.images, ir.nodes, ir.weights, ir.gauge, out)
-    return out
+    return periodic_sphere_blocks(positions, radii, dofs.local, walls.image_rules, np.zeros((dofs.size, dofs.size)))
 
 
 def _translation_rows(dofs: DofMap, comps) -> np.ndarray:

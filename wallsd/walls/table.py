@@ -36,9 +36,8 @@ from numba import njit, prange
 
 from ..dofs import DofMap
 from ..errors import MeshError
-from .._kernels.slit import assemble_sphere_sphere
 from . import cache
-from .images import ImageRules
+from .images import ImageRules, periodic_sphere_blocks
 from .slit import SlitWalls, _translation_rows, checked_mobility, sphere_patch_block
 
 #: Largest dx spacing of the table [a]: p = ceil(h / PHASE_SPACING) phase samples per patch
@@ -276,7 +275,7 @@ def build_remainder(walls: SlitWalls, a_t: float, a_s: float, level: str = "FTS"
         blk = []
         for ir in (exact, win):
             out = np.zeros((2 * m, 2 * m))
-            assemble_sphere_sphere(pr, rad, d.local, ir.period, ir.images, ir.nodes, ir.weights, ir.gauge, out)
+            periodic_sphere_blocks(pr, rad, d.local, ir, out)
             blk.append(out[m:, :m])  # target (row) 1, source (column) 0
         values[k] = blk[0] - blk[1]
     return RemainderTable(xs, ds, values.reshape(nx, nd, m, m))
@@ -453,11 +452,7 @@ class TabulatedWalls:
                     yield a, ia, b, ib
 
     def _minimum_images(self, pos: np.ndarray, radii: np.ndarray, dofs: DofMap) -> np.ndarray:
-        ir = self._window
-        out = np.zeros((dofs.size, dofs.size))
-        assemble_sphere_sphere(pos, np.ascontiguousarray(radii, float), dofs.local, ir.period, ir.images, ir.nodes,
-                               ir.weights, ir.gauge, out)
-        return out
+        return periodic_sphere_blocks(pos, radii, dofs.local, self._window, np.zeros((dofs.size, dofs.size)))
 
     def sphere_blocks(self, positions: np.ndarray, radii: np.ndarray, dofs: DofMap) -> np.ndarray:
         """The spheres' exact periodic free-space blocks (ns, ns): the minimum image of each pair
