@@ -152,7 +152,7 @@ class Simulation:
         model = self.model
 
         def velocity(p, t):  # trial points of a step: a switch at its end is not yet in effect
-            return model.solve(p, model.driving_at(t, left=True)).velocities
+            return model.solve(p, model.driving_at(t, left=True), wall_forces=False).velocities
 
         model.timings.clear()
         follower = _threads.Follower()  # numba's threads follow the load (wallsd._threads)

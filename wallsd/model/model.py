@@ -58,6 +58,7 @@ from . import continuous
 from .build import MAX_PATCHES, build_walls
 from .plan import Plan, check_available, make_plan
 from .reciprocal import wall_forces_reciprocal
+from .timings import Timings
 
 log = logging.getLogger(__name__)
 
@@ -127,28 +128,6 @@ class Driving:
     @property
     def set_force(self) -> bool:
         return self.shear_stress is not None
-
-
-class Timings(dict):
-    """Wall-clock seconds per phase of the solves of one model: far_field (M-infinity or the
-    wall-corrected mobility), inverse (M^-1), lubrication (two-sphere), wall_lubrication, solve
-    (partitioned Cholesky), forces (the external and interparticle forces), checks (the
-    configuration's checks and its pair search), and in a run (`wallsd.dynamics.Simulation`) output
-    (the writers). ``with timings("far_field"): ...`` adds to a phase."""
-
-    def __call__(self, key: str):
-        return _Timed(self, key)
-
-
-class _Timed:
-    def __init__(self, store, key):
-        self.store, self.key = store, key
-
-    def __enter__(self):
-        self.t0 = _time.perf_counter()
-
-    def __exit__(self, *exc):
-        self.store[self.key] = self.store.get(self.key, 0.0) + _time.perf_counter() - self.t0
 
 
 class FarFieldCache:
@@ -498,7 +477,7 @@ class Model:
         stress = -components_to_tensor(Sc) if dofs.has_stresslets else None
         return U, Om, stress, F, L, diag
 
-    def solve(self, positions=None, driving: Driving | None = None) -> Solution:
+    def solve(self, positions=None, driving: Driving | None = None, *, wall_forces: bool = True) -> Solution:
         """Solve the Stokes problem of one configuration.
 
         Free spheres carry their external force and torque (applied, plus interparticle forces
@@ -518,6 +497,8 @@ class Model:
         ----------
         positions : (N, 3) float [length] or None (the scene's)
         driving : Driving or None (the scene's ``[walls]``); between walls only
+        wall_forces : False leaves ``Solution.wall_forces`` None under set velocity (a solve whose
+            velocities alone are wanted: the integrator's trial points); set force needs them
 
         Returns
         -------
@@ -528,9 +509,9 @@ class Model:
         # the scene only, so that a resumed run repeats the arithmetic of an uninterrupted one.
         small = self.walls is None or self.wall_table is not None
         with blas_threads(self.dofs.size) if small else contextlib.nullcontext():
-            return self._solve(positions, driving)
+            return self._solve(positions, driving, wall_forces)
 
-    def _solve(self, positions, driving) -> Solution:
+    def _solve(self, positions, driving, want_wall_forces=True) -> Solution:
         if self.box is not None:
             self.set_strain(0.0 if driving is None else driving.strain)
         with self.timings("checks"):
@@ -544,9 +525,12 @@ class Model:
         H = float(self.cell.height)
         xz = self.cell.doubly_periodic
 
+        need = want_wall_forces or drv.set_force
+
         def at(Ut):
             U, Om, S, F, L, diag = self._core(x, A, self.ambient(x, Ut, Ub))
-            return [U, Om, S, F, L, wall_forces_reciprocal(H, x, F, L, S, self.radii, periodic_z=xz)], diag
+            WF = wall_forces_reciprocal(H, x, F, L, S, self.radii, periodic_z=xz) if need else None
+            return [U, Om, S, F, L, WF], diag
 
         if not drv.set_force:
             Ut = np.array(drv.top_velocity, float)
