@@ -24,7 +24,7 @@ its run file written (`wallsd.io.hdf5.H5Writer`), timed by part:
 machine, started before the row and killed after it; the Cholesky baseline is then timed under
 the same load. Threads as ``wallsd run`` chooses them (`wallsd._threads.choose`), printed.
 
-Usage: python benchmarks/step_cost.py [--n 49 200 400 1000] [--steps K] [--load] [--docs]
+Usage: python benchmarks/step_cost.py [--n 49 200 400 1000] [--steps K] [--load] [--threads T] [--json F]
 """
 
 from __future__ import annotations
@@ -126,6 +126,7 @@ def main(argv=None):
     ap.add_argument("--threads", type=int, default=None,
                     help="compute with this many threads (default: as `wallsd run` chooses)")
     ap.add_argument("--repeat", type=int, default=3, help="timed blocks per row, the fastest reported")
+    ap.add_argument("--json", default=None, help="also write the rows to this JSON file")
     a = ap.parse_args(argv)
     n_threads, why = _threads.choose()
     load = None
@@ -148,6 +149,10 @@ def main(argv=None):
     cond = (f"{datetime.date.today()}, {os.cpu_count()} cores, {'one CPU-bound process beside' if a.load else 'quiet'}"
             f", {n_threads} thread(s) ({why})")
     print(table(rows, cond))
+    if a.json:
+        import json
+
+        Path(a.json).write_text(json.dumps({"conditions": cond, "threads": n_threads, "rows": rows}, indent=1))
 
 
 if __name__ == "__main__":

@@ -6,7 +6,7 @@ Each sweep is a fresh ``wallsd sweep`` process (its workers are spawned, one BLA
 numba's threads the cores / workers: `wallsd.sweep.run`); a one-member sweep first fills the
 on-disk caches (the compiled kernels, the wall table), so that both timed sweeps start warm.
 
-Usage: python benchmarks/sweep_throughput.py [--duration 100] [--load]
+Usage: python benchmarks/sweep_throughput.py [--duration 100] [--load] [--json F]
 """
 
 from __future__ import annotations
@@ -52,6 +52,7 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--duration", type=float, default=100.0)
     ap.add_argument("--load", action="store_true")
+    ap.add_argument("--json", default=None, help="also write the times to this JSON file")
     a = ap.parse_args(argv)
     load = None
     with tempfile.TemporaryDirectory() as tmp:
@@ -73,6 +74,10 @@ def main(argv=None):
     print("|---|---|---|---|")
     for j, t in ((1, t1), (2, t2)):
         print(f"| {j} | {t:.1f} | {4 * 3600 / t:.0f} | {t1 / t:.2f} |")
+    if a.json:
+        import json
+
+        Path(a.json).write_text(json.dumps({"j1": t1, "j2": t2, "duration": a.duration, "load": a.load}))
 
 
 if __name__ == "__main__":
