@@ -129,20 +129,26 @@ def pair_far_field_mobility(x1, a1, x2, a2, out):
 
 
 @njit(cache=True)
+def pair_matrices(x1, a1, x2, a2, f1, f2, dvec, R, M):
+    """R (22, 22) the exact resistance and M (22, 22) the far-field mobility of one pair (dvec (3,)
+    scratch: the unit vector from sphere 1 to sphere 2)."""
+    r = 0.0
+    for i in range(3):
+        dvec[i] = x2[i] - x1[i]
+        r += dvec[i] * dvec[i]
+    r = np.sqrt(r)
+    for i in range(3):
+        dvec[i] /= r
+    exact_pair_resistance(dvec, a1, a2, f1, f2, R)
+    pair_far_field_mobility(x1, a1, x2, a2, M)
+
+
+@njit(cache=True)
 def batched_pairs(x1s, a1s, x2s, a2s, f1s, f2s, R2B, M2):
     """For P pairs fill R2B (P, 22, 22) exact resistance and M2 (P, 22, 22) far-field mobility."""
-    P = x1s.shape[0]
     dvec = np.empty(3)
-    for p in range(P):
-        r = 0.0
-        for i in range(3):
-            dvec[i] = x2s[p, i] - x1s[p, i]
-            r += dvec[i] * dvec[i]
-        r = np.sqrt(r)
-        for i in range(3):
-            dvec[i] /= r
-        exact_pair_resistance(dvec, a1s[p], a2s[p], f1s[p], f2s[p], R2B[p])
-        pair_far_field_mobility(x1s[p], a1s[p], x2s[p], a2s[p], M2[p])
+    for p in range(x1s.shape[0]):
+        pair_matrices(x1s[p], a1s[p], x2s[p], a2s[p], f1s[p], f2s[p], dvec, R2B[p], M2[p])
 
 
 @njit(cache=True)
@@ -218,15 +224,7 @@ def pair_corrections_kernel(x1s, a1s, x2s, a2s, f1s, f2s, keep, sel, D):
         Rinf = np.empty((nk, nk))
         dvec = np.empty(3)
         for p in range(c * chunk, min(P, (c + 1) * chunk)):
-            r = 0.0
-            for i in range(3):
-                dvec[i] = x2s[p, i] - x1s[p, i]
-                r += dvec[i] * dvec[i]
-            r = np.sqrt(r)
-            for i in range(3):
-                dvec[i] /= r
-            exact_pair_resistance(dvec, a1s[p], a2s[p], f1s[p], f2s[p], R)
-            pair_far_field_mobility(x1s[p], a1s[p], x2s[p], a2s[p], M)
+            pair_matrices(x1s[p], a1s[p], x2s[p], a2s[p], f1s[p], f2s[p], dvec, R, M)
             for i in range(nk):
                 for j in range(nk):
                     Mk[i, j] = 0.5 * (M[keep[i], keep[j]] + M[keep[j], keep[i]])
@@ -238,7 +236,13 @@ def pair_corrections_kernel(x1s, a1s, x2s, a2s, f1s, f2s, keep, sel, D):
                 for j in range(ns):
                     kj = sel[j]
                     D[p, i, j] = R[keep[ki], keep[kj]] - Rinf[ki, kj]
-    for c in range(nchunks):
+    return first_failure(bad)
+
+
+@njit(cache=True)
+def first_failure(bad):
+    """The first entry >= 0 of ``bad`` (per chunk: the pair that failed, or -1), or -1."""
+    for c in range(bad.shape[0]):
         if bad[c] >= 0:
             return bad[c]
     return -1

@@ -172,6 +172,13 @@ def condensed_projectors(e, k0, k1, k2, B, T4, out, r0, c0):
                                 - e[i] * djl * e[k] - e[j] * dil * e[k] - e[i] * djk * e[l]
                                 - e[j] * dik * e[l] + eiej * ekel)
                     T4[i, j, k, l] = k0 * D0 + k1 * D1 + k2 * D2
+    condense4(B, T4, 1.0, out, r0, c0)
+
+
+@njit(cache=True)
+def condense4(B, T4, scale, out, r0, c0):
+    """``out[r0 + m, c0 + n] = scale B_m : T4 : B_n`` (5 x 5) for a fourth-rank T4 (3, 3, 3, 3) and
+    the strain basis B (5, 3, 3)."""
     for m in range(5):
         for n in range(5):
             acc = 0.0
@@ -185,7 +192,7 @@ def condensed_projectors(e, k0, k1, k2, B, T4, out, r0, c0):
                             bn = B[n, k, l]
                             if bn != 0.0:
                                 acc += bm * T4[i, j, k, l] * bn
-            out[r0 + m, c0 + n] = acc
+            out[r0 + m, c0 + n] = scale * acc
 
 
 @njit(cache=True)

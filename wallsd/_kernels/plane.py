@@ -21,7 +21,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
-from .lubrication import _spd_inverse_small
+from .lubrication import _spd_inverse_small, first_failure
 from .slit import _balanced_row, image_terms
 
 #: The monolayer's components among the 11 full local ones (`wallsd.dofs`): the six of this module.
@@ -318,7 +318,4 @@ def plane_pair_corrections(x1s, a1s, x2s, a2s, f1s, f2s, kept, D):
             for i in range(nk):
                 for j in range(nk):
                     D[p, i, j] = out[idx[i], idx[j]]
-    for c in range(nchunks):
-        if bad[c] >= 0:
-            return bad[c]
-    return -1
+    return first_failure(bad)

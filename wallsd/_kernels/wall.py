@@ -10,7 +10,7 @@ import numpy as np
 from numba import njit
 
 from .lubrication import _spd_inverse_small
-from .mobility import _basis
+from .mobility import _basis, condense4
 
 PI = np.pi
 
@@ -73,25 +73,17 @@ def blake_self_mobility(h, n, B, P, M):
                     el += b * c4 * (n[j] * e3[i, c] + n[i] * e3[j, c])
             M[6 + m, c] = ef / k
             M[6 + m, 3 + c] = el / k
-        for q in range(5):
-            acc = 0.0
-            for i in range(3):
-                for j in range(3):
-                    bm = B[m, i, j]
-                    if bm == 0.0:
-                        continue
-                    for kk in range(3):
-                        for l in range(3):
-                            bq = B[q, kk, l]
-                            if bq == 0.0:
-                                continue
-                            es = (-d1 * P[i, j] * P[kk, l] - d2 * (P[i, kk] * P[j, l] + P[i, l] * P[j, kk])
-                                  + d3 * (P[i, j] * n[kk] * n[l] + P[kk, l] * n[i] * n[j])
-                                  - d4 * (P[i, kk] * n[j] * n[l] + P[i, l] * n[j] * n[kk] + P[j, kk] * n[i] * n[l]
-                                          + P[j, l] * n[i] * n[kk])
-                                  - d5 * n[i] * n[j] * n[kk] * n[l])
-                            acc += bm * es * bq
-            M[6 + m, 6 + q] = acc / k
+    T4 = np.empty((3, 3, 3, 3))  # the image's strain-stresslet tensor (Swan & Brady B6)
+    for i in range(3):
+        for j in range(3):
+            for kk in range(3):
+                for l in range(3):
+                    T4[i, j, kk, l] = (-d1 * P[i, j] * P[kk, l] - d2 * (P[i, kk] * P[j, l] + P[i, l] * P[j, kk])
+                                       + d3 * (P[i, j] * n[kk] * n[l] + P[kk, l] * n[i] * n[j])
+                                       - d4 * (P[i, kk] * n[j] * n[l] + P[i, l] * n[j] * n[kk] + P[j, kk] * n[i] * n[l]
+                                               + P[j, l] * n[i] * n[kk])
+                                       - d5 * n[i] * n[j] * n[kk] * n[l])
+    condense4(B, T4, 1.0 / k, M, 6, 6)
     for i in range(3):  # the upper blocks by symmetry
         for j in range(3):
             M[i, 3 + j] = M[3 + j, i]
