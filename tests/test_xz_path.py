@@ -283,8 +283,8 @@ def test_sweep_over_the_z_period(tmp_path):
 
 def test_plan_prints_patches_memory_and_time(tmp_path, capsys):
     """The estimates themselves are checked against measured steps by benchmarks/plan_estimate.py
-    (``--only xz10,xz30``): estimate / measured 1.50 and 1.56 per step; one far-field build of 3 to
-    30 spheres (32 to 800 patches) measured 0.47 to 1.04 times its estimate: within a factor 3."""
+    (``--only xz10,xz30``): estimate / measured 1.03 and 1.23 per step (refitted 2026-12-25; one far-field
+    build of 3 to 30 spheres, 32 to 800 patches, measured 0.47 to 1.04 times the earlier estimate)."""
     (tmp_path / "s.toml").write_text(SCENE)
     assert main(["plan", str(tmp_path / "s.toml")]) == 0
     out = capsys.readouterr().out

@@ -102,7 +102,7 @@ def test_counted_slab_is_the_spheres_z_extent_and_scales_the_excess_stress():
 def test_plan_time_estimate_ranks_a_3d_slab_above_the_monolayer():
     """Issue 26: `wallsd plan` estimated less work for a 30-sphere 3D slab on the dense route than
     for the 49-sphere monolayer default run, whose steps are ~8 times cheaper (measured,
-    benchmarks/plan_estimate.py: 0.21 against 0.026 CPU s per step). The estimate per step must
+    benchmarks/plan_estimate.py: 0.21 against 0.026 CPU s per step then, 0.21 against 0.0084 on 2026-12-25). The estimate per step must
     rank them so, and a build at every solve (refresh 0) must cost more than multiple time stepping."""
     from dataclasses import replace
 

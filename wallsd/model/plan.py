@@ -93,17 +93,20 @@ def _secs(t: float) -> str:
 
 #: The time model's constants: seconds on one core of this project's 2-core reference machine,
 #: fitted 2026-12-22 to one-thread CPU times of five cells (benchmarks/plan_estimate.py, which
-#: also checks the estimate against measured steps): a BLAS rate [flop/s] for blocks of up to
+#: also checks the estimate against measured steps; the tabulated pair, the near field and the
+#: fixed cost per solve refitted 2026-12-25 after issue 30's kernels: the classic cell's step
+#: 0.0095 s, a build 4 ms, a solve's near field 1.2 ms for ~150 pairs): a BLAS rate [flop/s] for blocks of up to
 #: 1,000 unknowns (growing to three times that at 3,000 and more), the dense route's
 #: sphere-patch column (its quadrature and images), the tabulated route's pair, the near field
 #: per pair and per sphere, a fixed cost per solve, and the far-field builds per step with
 #: multiple time stepping when nothing drives the spheres apart (no moving walls).
-COST = {"flops": 1.0e10, "sphere_patch": 8.0e-6, "table_pair": 5.0e-6, "sphere_pair": 1.0e-6,
-        "near_pair": 25e-6, "sphere": 40e-6, "solve": 2e-3, "builds_per_step_refresh": 0.3,
-        "lattice_patch": 3.2e-4, "lattice_pair": 1.2e-3, "ewald_pair": 2.0e-5, "slit_pair": 8.0e-5}
+COST = {"flops": 1.0e10, "sphere_patch": 8.0e-6, "table_pair": 3.5e-6, "sphere_pair": 1.0e-6,
+        "near_pair": 7e-6, "sphere": 5e-6, "solve": 1.2e-3, "builds_per_step_refresh": 0.3,
+        "lattice_patch": 1.5e-4, "lattice_pair": 5.6e-4, "ewald_pair": 2.0e-5, "slit_pair": 8.0e-5}
 #: (The last two: the doubly periodic cell's sphere-patch column and sphere pair, lattice sums of
 #: x-periodic sums over the z-images within 5 Lx; measured 2026-12-24 at Lx = Lz = H = 10, 30
-#: spheres, 800 patches, 2 threads: 3.9 s and 0.29 s, times 2. `ewald_pair`: the periodic box's
+#: spheres, 800 patches, 2 threads: 3.9 s and 0.29 s, times 2; refitted 2026-12-25 to one-thread
+#: CPU steps of benchmarks/plan_estimate.py's xz10 and xz30 (the estimate was 2.1-2.3 x those). `ewald_pair`: the periodic box's
 #: Ewald build per pair at phi = 0.3, N = 100 and 500, one thread: 0.10 s and 2.57 s, ARCHITECTURE.md.
 #: `slit_pair`: the xz cell's continuous walls (tables), 2026-12-24, 2 threads: N = 290 1.51 s, N = 1000
 #: 25.4 s, 36 and 51 us per pair, times 2.)
@@ -128,9 +131,8 @@ def estimate_seconds(scene: Scene, dofs: DofMap, route: str, walls, wall_flops: 
         build = c["ewald_pair" if scene.box is not None else "sphere_pair"] * N * N / 2
     elif walls is None:  # the continuous walls of the xz cell (`wallsd.model.continuous`)
         build = c["slit_pair"] * N * N / 2
-    elif scene.walls.doubly_periodic:  # measured (benchmarks/plan_estimate.py --only xz10,xz30, one thread):
-        # estimate / measured 1.50 and 1.56 per step for 10 and 30 spheres (Lx = Lz = H = 10 a, 50 and 200
-        # patches); one build of 3 to 30 spheres, 32 to 800 patches, two threads: 0.47 to 1.04
+    elif scene.walls.doubly_periodic:  # measured (benchmarks/plan_estimate.py --only xz10,xz30, one thread;
+        # 10 and 30 spheres, Lx = Lz = H = 10 a, 50 and 200 patches): docs/accuracy-and-speed.md
         build = c["lattice_patch"] * N * walls.n_patches + c["lattice_pair"] * N * N / 2 + wall_flops / rate(n)
     elif scene.walls.far_field == "tabulated":
         build = c["table_pair"] * N * N / 2
