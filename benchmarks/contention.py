@@ -26,6 +26,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from _timing import start_load, stop_load
+
 ROOT = Path(__file__).resolve().parents[1]
 
 POLICIES = {
@@ -52,7 +54,7 @@ def _env(policy: str) -> dict:
 
 
 def run_once(policy: str, duration: float, loaded: bool) -> dict:
-    burner = subprocess.Popen([sys.executable, "-c", "while True: pass"]) if loaded else None
+    burner = start_load() if loaded else None
     try:
         time.sleep(1.0 if loaded else 0.0)
         load = os.getloadavg()[0]
@@ -69,9 +71,7 @@ def run_once(policy: str, duration: float, loaded: bool) -> dict:
         cho = float(subprocess.run([sys.executable, "-c", _CHOLESKY], env=_env(policy), capture_output=True,
                                    text=True, check=True).stdout)
     finally:
-        if burner is not None:
-            burner.kill()
-            burner.wait()
+        stop_load(burner)
     return {"seconds": seconds, "load": load, "threads": threads, "cholesky": cho}
 
 

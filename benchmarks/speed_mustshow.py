@@ -34,14 +34,13 @@ PY = sys.executable
 WALLSD = str(Path(PY).with_name("wallsd"))
 NS = (49, 200, 400, 1000)
 
+sys.path.insert(0, str(HERE))
+from _timing import start_load, stop_load  # noqa: E402
+
 
 def _env(tree: Path, **extra) -> dict:
     env = dict(os.environ, PYTHONPATH=str(tree), **extra)
     return env
-
-
-def _burner():
-    return subprocess.Popen([PY, "-c", "while True: pass"])
 
 
 def classic(tree: Path, tmp: Path, *, load_after: float | None = None, cache: str | None = None) -> dict:
@@ -55,12 +54,10 @@ def classic(tree: Path, tmp: Path, *, load_after: float | None = None, cache: st
     burner = None
     if load_after is not None:
         time.sleep(load_after)
-        burner = _burner()
+        burner = start_load()
     text, _ = p.communicate()
     wall = time.perf_counter() - t0
-    if burner is not None:
-        burner.kill()
-        burner.wait()
+    stop_load(burner)
     if p.returncode != 0:
         raise SystemExit(f"wallsd run failed:\n{text[-3000:]}")
     steps = int(re.search(r"done, (\d+) steps", text).group(1))
@@ -179,7 +176,6 @@ def main(argv=None):
     ap.add_argument("--save", type=Path, default=None, help="keep the measurements in this JSON file")
     ap.add_argument("--replot", type=Path, default=None, help="render a --save file instead of measuring")
     a = ap.parse_args(argv)
-    sys.path.insert(0, str(HERE))
     from _docs import commit
 
     def rev(tree):

@@ -32,7 +32,6 @@ from __future__ import annotations
 import argparse
 import datetime
 import os
-import subprocess
 import sys
 import tempfile
 import time
@@ -42,7 +41,7 @@ from pathlib import Path
 import wallsd  # noqa: F401  (first, before numpy: OpenBLAS's spin time)
 import numpy as np
 
-from _timing import cholesky_baseline
+from _timing import cholesky_baseline, cpu_load
 from wallsd import _threads, geometry
 from wallsd.dynamics.simulation import Simulation
 from wallsd.experiments.couette import couette_cell, default_scene
@@ -128,24 +127,13 @@ def main(argv=None):
     ap.add_argument("--repeat", type=int, default=3, help="timed blocks per row, the fastest reported")
     ap.add_argument("--json", default=None, help="also write the rows to this JSON file")
     a = ap.parse_args(argv)
-    n_threads, why = _threads.choose()
-    load = None
-    if a.load:
-        load = subprocess.Popen([sys.executable, "-c", "while True: pass"])
-        time.sleep(1.0)
-        n_threads, why = _threads.choose()
-    if a.threads:
-        n_threads, why = a.threads, "--threads"
-    _threads.apply(n_threads)
     rows = []
-    try:
-        with tempfile.TemporaryDirectory() as tmp:
-            for n in a.n:
-                rows.append(row(n, a.steps or STEPS.get(n, 5), tmp, a.repeat))
-                print(f"# N = {n} done ({rows[-1]['warm']:.1f} s warm-up)", file=sys.stderr, flush=True)
-    finally:
-        if load is not None:
-            load.kill()
+    with cpu_load(a.load), tempfile.TemporaryDirectory() as tmp:
+        n_threads, why = (a.threads, "--threads") if a.threads else _threads.choose()
+        _threads.apply(n_threads)
+        for n in a.n:
+            rows.append(row(n, a.steps or STEPS.get(n, 5), tmp, a.repeat))
+            print(f"# N = {n} done ({rows[-1]['warm']:.1f} s warm-up)", file=sys.stderr, flush=True)
     cond = (f"{datetime.date.today()}, {os.cpu_count()} cores, {'one CPU-bound process beside' if a.load else 'quiet'}"
             f", {n_threads} thread(s) ({why})")
     print(table(rows, cond))

@@ -20,6 +20,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from _timing import cpu_load
+
 WALLSD = str(Path(sys.executable).with_name("wallsd"))
 
 SWEEP = """name = "throughput"
@@ -54,19 +56,12 @@ def main(argv=None):
     ap.add_argument("--load", action="store_true")
     ap.add_argument("--json", default=None, help="also write the times to this JSON file")
     a = ap.parse_args(argv)
-    load = None
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
         sweep(tmp, "warm", [1], 5.0, 1)
-        if a.load:
-            load = subprocess.Popen([sys.executable, "-c", "while True: pass"])
-            time.sleep(1.0)
-        try:
+        with cpu_load(a.load):
             t1 = sweep(tmp, "j1", [1, 2, 3, 4], a.duration, 1)
             t2 = sweep(tmp, "j2", [1, 2, 3, 4], a.duration, 2)
-        finally:
-            if load is not None:
-                load.kill()
     print(f"Conditions: {datetime.date.today()}, {os.cpu_count()} cores, "
           f"{'one CPU-bound process beside' if a.load else 'quiet'}; 4 members, the classic cell to t = {a.duration:g}")
     print()

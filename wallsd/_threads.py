@@ -63,17 +63,29 @@ def other_busy_cores(window: float = 0.3) -> float | None:
     """How many cores other processes kept busy during the last ``window`` seconds (this process
     sleeps meanwhile, so what is busy is someone else's; niced processes do not count, they give
     way); None where /proc/stat is not readable."""
-    a = _stat_jiffies()
-    own0 = os.times()
+    a = _sample()
     time.sleep(window)
-    b = _stat_jiffies()
-    own1 = os.times()
-    if a is None or b is None or b[1] <= a[1]:
+    return _others_busy(a, _sample())
+
+
+def _sample():
+    """(/proc/stat's (busy, total) jiffies, this process's CPU seconds, a monotonic time), or None."""
+    st = _stat_jiffies()
+    t = os.times()
+    return None if st is None else (st, t.user + t.system, time.monotonic())
+
+
+def _others_busy(a, b) -> float | None:
+    """Cores the other processes kept busy between the samples ``a`` and ``b`` (`_sample`): the
+    machine's busy cores less this process's own CPU rate."""
+    if a is None or b is None:
+        return None
+    (busy0, tot0), own0, w0 = a
+    (busy1, tot1), own1, w1 = b
+    if tot1 <= tot0 or w1 <= w0:
         return None
     n_all = os.cpu_count() or 1
-    busy = (b[0] - a[0]) / (b[1] - a[1]) * n_all  # cores busy, machine-wide
-    own = ((own1.user - own0.user) + (own1.system - own0.system)) / max(own1.elapsed - own0.elapsed, 1e-9)
-    return max(0.0, busy - own)
+    return max(0.0, (busy1 - busy0) / (tot1 - tot0) * n_all - (own1 - own0) / (w1 - w0))
 
 
 def from_environment() -> int | None:
@@ -154,20 +166,7 @@ class Follower:
         self._last = self._sample() if self.active else None
         self._next = time.monotonic() + self.interval
 
-    @staticmethod
-    def _sample():
-        st = _stat_jiffies()
-        t = os.times()
-        return None if st is None else (st, t.user + t.system, time.monotonic())
-
-    def others_busy(self, a, b) -> float | None:
-        """Cores the other processes kept busy between the samples ``a`` and ``b``."""
-        (busy0, tot0), own0, w0 = a
-        (busy1, tot1), own1, w1 = b
-        if tot1 <= tot0 or w1 <= w0:
-            return None
-        n_all = os.cpu_count() or 1
-        return max(0.0, (busy1 - busy0) / (tot1 - tot0) * n_all - (own1 - own0) / (w1 - w0))
+    _sample = staticmethod(_sample)
 
     def poll(self) -> int | None:
         if not self.active or self._last is None or time.monotonic() < self._next:
@@ -177,7 +176,7 @@ class Follower:
         if now is None:
             self.active = False
             return None
-        busy = self.others_busy(self._last, now)
+        busy = _others_busy(self._last, now)
         self._last = now
         if busy is None:
             return None

@@ -134,13 +134,12 @@ def _gapped(i, j, rvec, radii, max_gap: float):
     """(i, j, rvec, r, xi) of the pairs whose scaled gap xi = (r - a_i - a_j) / a_mean is below
     ``max_gap``, from candidate pairs (i, j) and their vectors ``rvec`` (P, 3) [length]."""
     r = np.linalg.norm(rvec, axis=1)
-    xi = (r - radii[i] - radii[j]) / (0.5 * (radii[i] + radii[j]))
-    keep = xi < max_gap
-    return i[keep], j[keep], rvec[keep], r[keep], xi[keep]
+    return _near(i, j, rvec, r, (r - radii[i] - radii[j]) / (0.5 * (radii[i] + radii[j])), max_gap)
 
 
 def _search(positions, radii, max_gap, period, period_z, period_y):
-    """The cKDTree search of `pair_search` (no cache): (i, j, rvec, r, xi) below ``max_gap``."""
+    """The cKDTree search of `pair_search` (no cache) of positions already wrapped into [0, L) in
+    the periodic directions: (i, j, rvec, r, xi) below ``max_gap``."""
     from scipy.spatial import cKDTree
 
     amax = float(np.max(radii))
@@ -149,16 +148,14 @@ def _search(positions, radii, max_gap, period, period_z, period_y):
         tree = cKDTree(positions)
     elif period_z is None:
         p = positions - positions.min(axis=0) + 1.0
-        p[:, 0] = np.mod(positions[:, 0], period)
-        p[p[:, 0] >= period, 0] = 0.0
+        p[:, 0] = positions[:, 0]
         span = float(p[:, 1:].max()) + 2.0 * reach + 1.0
         tree = cKDTree(p, boxsize=[period, span, span])
     else:
         p = positions - positions.min(axis=0) + 1.0
         box = [period, float(p[:, 1].max()) + 2.0 * reach + 1.0 if period_y is None else period_y, period_z]
         for k in ((0, 2) if period_y is None else (0, 1, 2)):
-            p[:, k] = np.mod(positions[:, k], box[k])
-            p[p[:, k] >= box[k], k] = 0.0
+            p[:, k] = positions[:, k]
         tree = cKDTree(p, boxsize=box)
     pairs = tree.query_pairs(reach, output_type="ndarray")
     if len(pairs) == 0:

@@ -235,7 +235,9 @@ def test_plane_resistance_positive_definite_at_every_gap():
 @pytest.mark.parametrize("level,symmetry", [("FTS", "monolayer"), ("FTS", "none"), ("FT", "none")])
 def test_wall_kernel_equals_the_numpy_composition(level, symmetry):
     """`wall_blocks` (one numba pass over the near-wall items: Blake's far field, its inverse, its
-    scalars, the assembly) against the numpy composition of the module's reference functions:
+    scalars, the assembly) against the numpy composition of the module's reference functions (the
+    Blake matrix itself is the one kernel both use, checked against published values in
+    tests/unit/test_blake.py):
     sum over the walls within the cutoff of D (sum_k (f_plane - f_far)_k T_k(d)) D, symmetrised,
     for unequal radii at gaps from 1e-7 to 2 radii from both walls (issue 30)."""
     from wallsd.dofs import DofMap

@@ -214,20 +214,19 @@ def _plane_rows(a, f, w, R, r0, c0):
 
 
 @njit(cache=True)
-def canonical_pair_resistance(a1, a2, f1, f2, R, sig):
+def canonical_pair_resistance(a1, a2, f1, f2, R):
     """R (12, 12): the exact two-sphere resistance in the monolayer components, rows (F, L, S) of
     sphere 1 then 2, columns (U, Omega, -E) of 1 then 2, for x_2 - x_1 = r e_x (the layout and
-    signs of `wallsd._kernels.lubrication.exact_pair_resistance`). sig (6,) scratch."""
+    signs of `wallsd._kernels.lubrication.exact_pair_resistance`)."""
     _plane_rows(a1, f1, 0, R, 0, 0)
     _plane_rows(a1, f1, 1, R, 0, 6)
     # sphere 2 sees the other along -e_x: its rows at +e_x turned by pi (U_x, U_y change sign)
     _plane_rows(a2, f2, 0, R, 6, 6)
     _plane_rows(a2, f2, 1, R, 6, 0)
-    for i in range(6):
-        sig[i] = -1.0 if i < 2 else 1.0
     for i in range(6):  # (the entries not written yet are filled below)
+        si = -1.0 if i < 2 else 1.0
         for j in range(12):
-            R[6 + i, j] *= sig[i] * sig[j % 6]
+            R[6 + i, j] *= si * (-1.0 if j % 6 < 2 else 1.0)
     # the rest by the symmetry of R: F from Omega = (L from U)^T, F from E = (S from U)^T,
     # L from E = (S from Omega)^T, each of the transposed sphere pair
     for p in range(2):
@@ -283,7 +282,6 @@ def plane_pair_corrections(x1s, a1s, x2s, a2s, f1s, f2s, kept, D):
         R = np.empty((12, 12))
         M = np.empty((12, 12))
         B = np.empty((6, 6))
-        sig = np.empty(6)
         Mk = np.empty((nk, nk))
         Lw = np.zeros((nk, nk))
         Rinf = np.empty((nk, nk))
@@ -299,7 +297,7 @@ def plane_pair_corrections(x1s, a1s, x2s, a2s, f1s, f2s, kept, D):
             ex = x2s[p, 0] - x1s[p, 0]
             ey = x2s[p, 1] - x1s[p, 1]
             r = np.sqrt(ex * ex + ey * ey)
-            canonical_pair_resistance(a1s[p], a2s[p], f1s[p], f2s[p], R, sig)
+            canonical_pair_resistance(a1s[p], a2s[p], f1s[p], f2s[p], R)
             canonical_pair_mobility(a1s[p], a2s[p], r, M, B)
             for i in range(nk):
                 for j in range(nk):

@@ -1,8 +1,10 @@
-"""The particle-wall near field of spheres between two walls in one pass (issue 30): for every
-(sphere, wall) item within the cutoff, the exact sphere-plane resistance less the inverse of the
-one-wall far field (isolated sphere plus Blake's image, Swan & Brady 2007 App. B with the signs
-of `wallsd.hydro.blake`), summed per sphere. The numpy reference is the composition in
-`wallsd.walls.lubrication` (`far_field_scalars`, `_assemble`), tested against this kernel."""
+"""The one-wall far field and the particle-wall near field of spheres between two walls (issue 30).
+
+`blake_self_mobility` is the one place of Swan & Brady's (2007, App. B) image terms (their
+signs as discussed in `wallsd.hydro.blake`, which evaluates this kernel); `wall_items`: for every
+(sphere, wall) item within the cutoff, the exact sphere-plane resistance less the inverse of
+that far field, summed per sphere in one pass. The numpy composition it is tested against is in
+`wallsd.walls.lubrication` (`far_field_scalars`, `basis_tensors`, `_scale`)."""
 
 from __future__ import annotations
 
@@ -18,8 +20,9 @@ PI = np.pi
 @njit(cache=True)
 def blake_self_mobility(h, n, B, P, M):
     """M (11, 11) = the far-field FTS self mobility of a unit sphere whose centre is ``h`` radii
-    from one wall with unit normal ``n`` (into the fluid), symmetric (`wallsd.hydro.blake.
-    one_wall_self_mobility_unit` of one sphere). B (5, 3, 3) the strain basis; P (3, 3) scratch."""
+    from one wall with unit normal ``n`` (into the fluid): the isolated sphere plus Blake's image
+    (Swan & Brady 2007 App. B), symmetric, internal DBB87 signs. B (5, 3, 3) the strain basis;
+    P (3, 3) scratch."""
     hi = 1.0 / h
     h2 = hi * hi
     h3 = h2 * hi
@@ -31,6 +34,9 @@ def blake_self_mobility(h, n, B, P, M):
         for j in range(3):
             P[i, j] = (1.0 if i == j else 0.0) - n[i] * n[j]
     k = 6.0 * PI
+    # the image parts in Swan & Brady's normalisation (times 6 pi mu a^k): B1 (U from F), B2 (Omega
+    # from F, sign corrected), B3 (Omega from L), B4 (E from F, sign corrected), B5 (E from L, sign
+    # corrected), B6 (E from S)
     a_uf = -(1.0 / 16.0) * (9.0 * hi - 2.0 * h3 + h5)
     b_uf = -(1.0 / 8.0) * (9.0 * hi - 4.0 * h3 + h5)
     a_of = -(3.0 / 32.0) * h4
@@ -100,6 +106,15 @@ def blake_self_mobility(h, n, B, P, M):
             v = 0.5 * (M[i, j] + M[j, i])
             M[i, j] = v
             M[j, i] = v
+
+
+@njit(cache=True)
+def blake_self_mobilities(h, n, out):
+    """out (K, 11, 11): `blake_self_mobility` at each centre distance h (K,) [radii]."""
+    B = _basis()
+    P = np.empty((3, 3))
+    for k in range(h.shape[0]):
+        blake_self_mobility(h[k], n, B, P, out[k])
 
 
 @njit(cache=True)

@@ -18,6 +18,9 @@ wallsd uses this matrix for two things:
   sphere-plane resistance minus the inverse of this mobility; `wallsd.wall_lubrication`), and
 * as an independent check of the patch walls (a sphere near one wall of a wide cell).
 
+The formulas are evaluated in `wallsd._kernels.wall.blake_self_mobility` (one place, shared with
+the particle-wall near field's kernel).
+
 Conventions: internal DBB87 signs, ``(U - U_inf, Omega - Omega_inf, -E_inf) = M (F, L, S)``
 with F, L, S exerted on the fluid; the 11 local components of `wallsd.dofs` (U, Omega, five
 strain components in the orthonormal basis). The wall normal ``n`` points from the wall into
@@ -30,61 +33,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._kernels.mobility import _basis
-
-_B = _basis()
-_EPS = np.zeros((3, 3, 3))
-_EPS[0, 1, 2] = _EPS[1, 2, 0] = _EPS[2, 0, 1] = 1.0
-_EPS[0, 2, 1] = _EPS[2, 1, 0] = _EPS[1, 0, 2] = -1.0
-
-
-def image_tensors(h, n):
-    """Image parts of the self mobility blocks for unit radius, in Swan & Brady's normalization
-    (each block multiplied by ``6 pi mu a^k``).
-
-    Parameters
-    ----------
-    h : centre-to-wall distance in sphere radii (> 0), a float or an array (K,)
-    n : (3,) unit wall normal into the fluid
-
-    Returns
-    -------
-    UF (..., 3, 3), OF (..., 3, 3), OL (..., 3, 3), EF (..., 3, 3, 3), EL (..., 3, 3, 3),
-    ES (..., 3, 3, 3, 3) (leading axis K for an array ``h``): U_i from F_j, Omega_i from F_j,
-    Omega_i from L_j, E_ij from F_k, E_ij from L_k, E_ij from S_kl.
-    """
-    n = np.asarray(n, float)
-    I = np.eye(3)
-    P = I - np.outer(n, n)
-    nn = np.outer(n, n)
-    e3 = np.einsum("kij,k->ij", _EPS, n)  # eps_3ij
-    hi = 1.0 / np.asarray(h, float)
-
-    def c(v, rank):
-        return np.asarray(v)[(...,) + (None,) * rank]
-
-    UF = -c((1 / 16) * (9 * hi - 2 * hi**3 + hi**5), 2) * P - c((1 / 8) * (9 * hi - 4 * hi**3 + hi**5), 2) * nn  # B1
-    OF = -c((3 / 32) * hi**4, 2) * e3  # B2, sign corrected
-    OL = -c((15 / 64) * hi**3, 2) * P - c((3 / 32) * hi**3, 2) * nn  # B3
-    c1 = c((3 / 160) * (15 * hi**2 - 12 * hi**4 + 5 * hi**6), 3)
-    c2 = c((3 / 32) * (3 * hi**2 - 3 * hi**4 + hi**6), 3)
-    c3 = c((3 / 16) * (3 * hi**2 - 3 * hi**4 + hi**6), 3)
-    EF = (c1 * (np.einsum("ik,j->ijk", P, n) + np.einsum("jk,i->ijk", P, n))
-          - c2 * np.einsum("ij,k->ijk", P, n) + c3 * np.einsum("i,j,k->ijk", n, n, n))  # B4, sign corrected
-    c4 = c((9 / 320) * (5 * hi**3 - 4 * hi**5), 3)
-    EL = c4 * (np.einsum("j,ik->ijk", n, e3) + np.einsum("i,jk->ijk", n, e3))  # B5, sign corrected
-    d1 = c((3 / 640) * (10 * hi**3 - 24 * hi**5 + 9 * hi**7), 4)
-    d2 = c((9 / 640) * (10 * hi**3 - 8 * hi**5 + 3 * hi**7), 4)
-    d3 = c((3 / 160) * (20 * hi**3 - 24 * hi**5 + 9 * hi**7), 4)
-    d4 = c((9 / 320) * (15 * hi**3 - 16 * hi**5 + 6 * hi**7), 4)
-    d5 = c((3 / 80) * (20 * hi**3 - 24 * hi**5 + 9 * hi**7), 4)
-    ES = (-d1 * np.einsum("ij,kl->ijkl", P, P)
-          - d2 * (np.einsum("ik,jl->ijkl", P, P) + np.einsum("il,jk->ijkl", P, P))
-          + d3 * (np.einsum("ij,k,l->ijkl", P, n, n) + np.einsum("kl,i,j->ijkl", P, n, n))
-          - d4 * (np.einsum("ik,j,l->ijkl", P, n, n) + np.einsum("il,j,k->ijkl", P, n, n)
-                  + np.einsum("jk,i,l->ijkl", P, n, n) + np.einsum("jl,i,k->ijkl", P, n, n))
-          - d5 * np.einsum("i,j,k,l->ijkl", n, n, n, n))  # B6
-    return UF, OF, OL, EF, EL, ES
+from .._kernels.wall import blake_self_mobilities
 
 
 def one_wall_self_mobility_unit(h, n) -> np.ndarray:
@@ -93,25 +42,9 @@ def one_wall_self_mobility_unit(h, n) -> np.ndarray:
     h = np.atleast_1d(np.asarray(h, float))
     if not (np.all(np.isfinite(h)) and np.all(h > 0)):
         raise ValueError(f"one_wall_self_mobility: need h > 0, got {h!r}")
-    UF, OF, OL, EF, EL, ES = image_tensors(h, n)
-    B = _B
-    k = 6 * np.pi
-    M = np.zeros((len(h), 11, 11))
-    M[:, 0:3, 0:3] = UF / k
-    M[:, 3:6, 0:3] = OF / k
-    M[:, 3:6, 3:6] = OL / k
-    M[:, 6:11, 0:3] = np.einsum("mij,xijk->xmk", B, EF) / k
-    M[:, 6:11, 3:6] = np.einsum("mij,xijk->xmk", B, EL) / k
-    M[:, 6:11, 6:11] = np.einsum("mij,xijkl,nkl->xmn", B, ES, B) / k
-    # the upper blocks by symmetry of the mobility (M_UL = M_OF^T, M_US = M_EF^T, M_OS = M_EL^T)
-    M[:, 0:3, 3:6] = np.swapaxes(M[:, 3:6, 0:3], 1, 2)
-    M[:, 0:3, 6:11] = np.swapaxes(M[:, 6:11, 0:3], 1, 2)
-    M[:, 3:6, 6:11] = np.swapaxes(M[:, 6:11, 3:6], 1, 2)
-    idx = np.arange(3)
-    M[:, idx, idx] += 1.0 / k
-    M[:, 3 + idx, 3 + idx] += 1.0 / (8 * np.pi)
-    M[:, 6 + np.arange(5), 6 + np.arange(5)] += 3.0 / (20 * np.pi)
-    return 0.5 * (M + np.swapaxes(M, 1, 2))
+    out = np.empty((len(h), 11, 11))
+    blake_self_mobilities(h, np.ascontiguousarray(n, dtype=float), out)
+    return out
 
 
 def one_wall_self_mobility(a: float, h: float, n) -> np.ndarray:

@@ -32,7 +32,8 @@ def pair_corrections(x1, a1, x2, a2, dofs_local: np.ndarray, level: str, *, copl
     ``coplanar``: every pair has z2 = z1 and ``dofs_local`` holds the components even under
     z -> -z (the monolayer layout): the two-sphere mobility is then block diagonal in the
     z-parity, so the inverse of its kept block is the kept block of its inverse and only that
-    block (12 x 12 instead of 22 x 22 at FTS) is inverted.
+    block (12 x 12 instead of 22 x 22 at FTS) is inverted, each pair in its own frame
+    (`wallsd._kernels.plane`); other pairs by the general kernel.
 
     Parameters
     ----------
@@ -52,19 +53,20 @@ def pair_corrections(x1, a1, x2, a2, dofs_local: np.ndarray, level: str, *, copl
     f1 = np.ascontiguousarray(resistance_scalars(s, a2 / a1))
     f2 = f1 if np.array_equal(a1, a2) else np.ascontiguousarray(resistance_scalars(s, a1 / a2))
     loc = np.asarray(dofs_local, np.int64)
-    if coplanar and np.isin(loc, PLANE_LOCAL).all():  # in each pair's own frame (`wallsd._kernels.plane`)
+    if coplanar:  # in each pair's own frame (`wallsd._kernels.plane`)
         D = np.empty((P, 2 * len(loc), 2 * len(loc)))
         bad = plane_pair_corrections(x1, a1, x2, a2, f1, f2, np.searchsorted(PLANE_LOCAL, loc).astype(np.int64), D)
     else:
-        D, bad = _general_corrections(x1, a1, x2, a2, f1, f2, loc, level, coplanar)
+        D, bad = _general_corrections(x1, a1, x2, a2, f1, f2, loc, level)
     if bad >= 0:
         raise SolverError(f"the two-sphere far-field mobility of pair {bad} (of {P}) is not positive definite "
                           f"(scaled distance {s[bad]:.6g}); {UNPHYSICAL}")
     return D
 
 
-def _general_corrections(x1, a1, x2, a2, f1, f2, dofs_local, level, coplanar):
-    """(D, bad) of `pair_corrections` by the general kernel (any directions)."""
+def _general_corrections(x1, a1, x2, a2, f1, f2, dofs_local, level):
+    """(D, bad) of `pair_corrections` by the general kernel (any directions): the pair's far field
+    inverted on all its components of the level, then the kept ones selected."""
     P = len(a1)
     if level == "FT":
         keep22 = np.r_[0:6, 11:17]
@@ -76,8 +78,6 @@ def _general_corrections(x1, a1, x2, a2, f1, f2, dofs_local, level, coplanar):
     pos = np.searchsorted(base, full_local)
     nb = len(base)
     sel = np.r_[pos, nb + pos]
-    if coplanar:  # invert only the kept block (exact: the z-parity blocks decouple)
-        keep22, sel = keep22[sel], np.arange(len(sel))
     D = np.empty((P, len(sel), len(sel)))
     bad = pair_corrections_kernel(x1, a1, x2, a2, f1, f2, keep22.astype(np.int64), sel.astype(np.int64), D)
     return D, bad

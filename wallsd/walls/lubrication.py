@@ -41,6 +41,8 @@ on the fluid, and enters the wall force through the reciprocal theorem
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 
 from .._kernels.lubrication import _row_blocks
@@ -145,21 +147,10 @@ def plane_scalars(eps) -> np.ndarray:
     return out if np.ndim(eps) else out[0]
 
 
-def _plane_and_far_scalars(eps):
-    """(f_plane, f_ff), (11,) each for a float, (K, 11) for an array; unit radius: the scalar
-    functions used for a sphere at scaled gap ``eps`` from a wall (the exact ones of
-    `wallsd.spherewall`, `plane_scalars`) and those of the one-wall far field
-    ``(M0 + M_Blake)^-1`` itself."""
-    e = np.atleast_1d(np.asarray(eps, float))
-    f = plane_scalars(e)
-    ff = far_field_scalars(e)
-    return (f, ff) if np.ndim(eps) else (f[0], ff[0])
-
-
 def plane_resistance_scalars(eps: float) -> np.ndarray:
     """The 11 scalar functions (unit radius) used for a sphere at scaled gap ``eps`` from a
-    wall (see `_plane_and_far_scalars`)."""
-    return _plane_and_far_scalars(eps)[0]
+    wall (`plane_scalars`)."""
+    return plane_scalars(eps)
 
 
 def _scale(a) -> np.ndarray:
@@ -234,14 +225,12 @@ def wall_blocks(positions, radii, height: float, cutoff: float, dofs: DofMap):
 
 #: The directions from a sphere towards the bottom and the top wall.
 _WALL_D = ((0.0, -1.0, 0.0), (0.0, 1.0, 0.0))
-_WALL_T = []
 
 
+@lru_cache(maxsize=1)
 def _wall_tensors() -> np.ndarray:
     """(2, 11, 11, 11): `basis_tensors` of the bottom and the top wall."""
-    if not _WALL_T:
-        _WALL_T.append(np.ascontiguousarray(np.stack([basis_tensors(d) for d in _WALL_D])))
-    return _WALL_T[0]
+    return np.ascontiguousarray(np.stack([basis_tensors(d) for d in _WALL_D]))
 
 
 def wall_correction(positions, radii, height: float, cutoff: float, dofs: DofMap,
