@@ -45,6 +45,26 @@ from .scene import Scene, load_scene
 
 from ._version import __version__  # noqa: E402
 
+
+def _threads_from_environment() -> None:
+    """``WALLSD_THREADS=N`` holds for the whole process, library use included: applied here, at
+    import (numba's kernels and the BLAS, `wallsd._threads.apply`); a malformed value is a warning
+    here and the CLI's error (`wallsd._threads.from_environment`)."""
+    from . import _threads
+
+    try:
+        n = _threads.from_environment()
+    except SceneError as e:
+        import warnings
+
+        warnings.warn(str(e), stacklevel=3)
+        return
+    if n is not None:
+        _threads.apply(n)
+
+
+_threads_from_environment()
+
 __all__ = [
     "Driving",
     "GrandMatrix",

@@ -12,7 +12,9 @@ recorded (`wallsd.io.hdf5`), and repeats the arithmetic of an uninterrupted run 
 The numba kernels give the same result on any number of threads.
 
 ``WALLSD_THREADS`` (a positive integer, or ``auto``, the default) overrides the choice for a
-whole process; from Python, `apply` sets a count (`wallsd run` calls it before building the model).
+whole process: a number is applied when wallsd is imported (library use too: a `Simulation` in a
+script computes with it); from Python, `apply` sets a count (`wallsd run` calls it before
+building the model).
 
 During a run the load may change (a job starts beside it, or ends): `Follower` looks every few
 seconds, from the run's own loop, at how many cores the other processes kept busy since its last

@@ -140,3 +140,31 @@ def test_the_follower_drops_a_thread_when_a_process_takes_a_core(monkeypatch):
         burner.kill()
         burner.wait()
         numba.set_num_threads(n0)
+
+
+def _imported_threads(env: dict) -> list:
+    """[numba's threads, [each BLAS's threads], _threads.current()] in a fresh process that only
+    imported wallsd, with ``env`` added (numba's pool of 2 even on a one-core machine)."""
+    code = ("import json, numba, wallsd\nfrom threadpoolctl import threadpool_info\n"
+            "print(json.dumps([numba.get_num_threads(), [i['num_threads'] for i in threadpool_info() "
+            "if i['user_api'] == 'blas'], wallsd._threads.current()]))")
+    import json
+    import os
+
+    full = {k: v for k, v in os.environ.items() if k != "WALLSD_THREADS"}
+    full.update({"NUMBA_NUM_THREADS": "2", "OPENBLAS_NUM_THREADS": "2", **env})
+    p = subprocess.run([sys.executable, "-c", code], env=full, capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stderr
+    return json.loads(p.stdout.strip().splitlines()[-1]), p.stderr
+
+
+def test_the_environments_count_holds_for_library_use_from_the_import():
+    """WALLSD_THREADS=1 is applied when wallsd is imported (a Simulation in a script, not only
+    `wallsd run`); unset, the import leaves numba's and the BLAS's pools alone; malformed, the
+    import warns and leaves them alone (the CLI refuses it)."""
+    (numba_n, blas, cur), _ = _imported_threads({"WALLSD_THREADS": "1"})
+    assert numba_n == 1 and blas and all(b == 1 for b in blas) and cur == 1
+    (numba_n, blas, cur), _ = _imported_threads({})
+    assert numba_n == 2 and all(b == 2 for b in blas) and cur is None
+    (numba_n, blas, cur), err = _imported_threads({"WALLSD_THREADS": "many"})
+    assert numba_n == 2 and cur is None and "WALLSD_THREADS" in err and "'many'" in err
