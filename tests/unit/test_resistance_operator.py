@@ -72,6 +72,31 @@ def test_schur_inverse_refuses_a_matrix_that_is_not_positive_definite(rng):
         SchurInverse(bad_f, f, s, "the test mobility")
 
 
+def test_schur_inverse_on_the_tiled_route_equals_numpys_inverse(rng, monkeypatch):
+    """The BLAS guard's tiled route (one factorisation of M in (s, f) order, tile by tile, and the
+    Schur complement's inverse by column tiles), forced at a small size: the same M^-1 as numpy's
+    inverse, and a failure still says which block failed."""
+    from wallsd.hydro import linalg
+
+    pos, radii = random_spheres(8, rng, min_gap=0.2)
+    d = DofMap(8, "FTS", "none")
+    M = mobility_matrix(pos, radii, d)
+    f, s = split(d)
+    monkeypatch.setenv("WALLSD_SAFE_DENSE_N", "20")
+    monkeypatch.setattr(linalg, "TILE", 16)
+    assert linalg.tiled_for(len(f)) and linalg.tiled_for(M.shape[0])
+    inv = SchurInverse(M, f, s, "the test mobility")
+    ref = np.linalg.inv(M)
+    assert rel(inv.dense(), ref) < 1e-10
+    x = rng.normal(size=M.shape[0])
+    assert rel(inv.apply(x), ref @ x) < 1e-10
+    for k, block in ((s[3], "stresslet block"), (f[30], "force-torque Schur complement")):
+        bad = M.copy()
+        bad[k, k] = -1.0
+        with pytest.raises(SolverError, match=block):
+            SchurInverse(bad, f, s, "the test mobility")
+
+
 def walls_scene(fixed=(), set_force=False):
     pos = [[2.0, 1.08, 0.0], [4.15, 1.3, 0.0], [6.0, 4.0, 0.0], [8.1, 5.9, 0.0], [10.2, 6.9, 0.0]]
     w = {"height": 8.0, "period": 12.0, "patch_size": 1.0, "patch_growth": 1.4}
