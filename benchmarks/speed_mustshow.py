@@ -8,7 +8,11 @@ benchmark scripts) in the same run.
 
     git worktree add /tmp/before <commit>
     PYTHONPATH=. .venv/bin/python benchmarks/speed_mustshow.py [--baseline /tmp/before] [--suite] [--docs]
-                                   [--save F.json | --replot F.json]
+                                   [--save F.json | --replot F.json] [--base-from F.json]
+
+``--base-from F.json`` takes the before column from a saved run's own before column instead of
+measuring it again (then the column is from that run's date, on this machine; the ratios of
+each row are still to a Cholesky in the same conditions as the row).
 
 ``--docs`` writes the tables into docs/accuracy-and-speed.md between ``<!-- speed_mustshow -->``
 markers. Each measurement is a fresh process; the loaded ones run beside one
@@ -175,6 +179,9 @@ def main(argv=None):
     ap.add_argument("--docs", action="store_true")
     ap.add_argument("--save", type=Path, default=None, help="keep the measurements in this JSON file")
     ap.add_argument("--replot", type=Path, default=None, help="render a --save file instead of measuring")
+    ap.add_argument("--base-from", type=Path, default=None,
+                    help="take the before column from a --save file's own before column (measured then, on this "
+                         "machine) instead of measuring a --baseline checkout now")
     a = ap.parse_args(argv)
     from _docs import commit
 
@@ -187,11 +194,15 @@ def main(argv=None):
         now, base, label, base_label = saved["now"], saved["base"], saved["label"], saved["base_label"]
     else:
         base = None
+        base_label = "before"
         if a.baseline is not None:
             base = measure(a.baseline.resolve(), a.suite)
+            base_label = f"before ({rev(a.baseline)})"
+        elif a.base_from is not None:
+            saved = json.loads(a.base_from.read_text())
+            base, base_label = saved["base"], saved["base_label"] + ", measured in the saved run"
         now = measure(ROOT, a.suite)
         label = f"this commit ({commit()})"
-        base_label = f"before ({rev(a.baseline)})" if a.baseline is not None else "before"
         if a.save is not None:
             a.save.write_text(json.dumps({"now": now, "base": base, "label": label, "base_label": base_label},
                                          default=str))
