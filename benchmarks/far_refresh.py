@@ -15,12 +15,13 @@ each sphere's own block) by those of x_{s+k}: whether a refresh rule per pair co
 few blocks instead of all.
 
 Part 2 (`runs`): the default run (`wallsd run`, the classic cell to t = 1000) with
-``--set numerics.far_field_refresh=r`` for each r, one after the other on a quiet machine: wall
+``--set numerics.far_field_refresh=r`` for each r (and the fast preset's numerics: refresh
+0.25 a, tolerance 1e-2 a), one after the other on a quiet machine: wall
 time, steps, solves, steps rejected by the error control, far-field builds per step, the mean
 eta_r with its block-averaged error bar (the run's own summary), and the time as a ratio to one
 Cholesky of the 6N block measured in the same run.
 
-Usage: python benchmarks/far_refresh.py [--part staleness runs] [--refresh 0 0.1 ...] [--docs]
+Usage: python benchmarks/far_refresh.py [--part staleness runs] [--runs 0 0.1 0.25:1e-2 ...] [--docs]
 """
 
 from __future__ import annotations
@@ -48,7 +49,8 @@ WALLSD = str(Path(sys.executable).with_name("wallsd"))
 LAGS = (1, 2, 4, 8)
 STARTS = tuple(range(0, 30, 6))
 RADII = (4.0, 6.0)
-REFRESH = (0.0, 0.1, 0.2, 0.3, 0.5, 1.0)
+#: refresh distances, or refresh:tolerance (the last: the fast preset's numerics, `wallsd.scene.presets`)
+RUNS = ("0", "0.1", "0.2", "0.3", "0.5", "1", "0.25:1e-2")
 
 
 def _solve_with(model, M, x):
@@ -114,13 +116,16 @@ def staleness_table(rows) -> str:
     return "\n".join(lines)
 
 
-def one_run(refresh: float, tmp: str) -> dict:
+def one_run(case: str, tmp: str) -> dict:
+    """The default run with ``case`` = "refresh" or "refresh:tolerance" set."""
     import h5py
 
+    refresh, _, tol = case.partition(":")
+    refresh = float(refresh)
     out = Path(tmp) / f"refresh{refresh:g}.h5"
+    sets = ["--set", f"numerics.far_field_refresh={refresh}"] + (["--set", f"run.tolerance={float(tol)}"] if tol else [])
     t0 = time.perf_counter()
-    p = subprocess.run([WALLSD, "run", "-o", str(out), "--overwrite", "--set", f"numerics.far_field_refresh={refresh}"],
-                       capture_output=True, text=True, cwd=tmp)
+    p = subprocess.run([WALLSD, "run", "-o", str(out), "--overwrite", *sets], capture_output=True, text=True, cwd=tmp)
     wall = time.perf_counter() - t0
     if p.returncode != 0:
         raise SystemExit(f"wallsd run failed:\n{(p.stdout + p.stderr)[-3000:]}")
@@ -129,19 +134,19 @@ def one_run(refresh: float, tmp: str) -> dict:
     with h5py.File(out, "r") as h:
         stats = json.loads(h.attrs["run_stats"])
     out.unlink()
-    return {"refresh": refresh, "wall": wall, "eta": float(m.group(1)), "err": float(m.group(2)), **stats}
+    return {"refresh": refresh, "tolerance": float(tol) if tol else 1e-3, "wall": wall, "eta": float(m.group(1)), "err": float(m.group(2)), **stats}
 
 
 def runs_table(rows, cho: float) -> str:
     base = next((r for r in rows if r["refresh"] == 0), None)
-    head = ("| refresh (a) | wall s | / refresh 0 | steps | solves | rejected (error) | builds per step | "
+    head = ("| refresh (a) | tolerance (a) | wall s | / refresh 0 | steps | solves | rejected (error) | builds per step | "
             "ms per step | / cho(6N) | mean eta_r | eta_r - eta_r(refresh 0) |")
     lines = [head, "|" + "---|" * (head.count("|") - 1)]
     for r in rows:
         ms = 1e3 * r["wall"] / r["steps"]
         rel = f"{r['wall'] / base['wall']:.2f}" if base else "-"
         de = f"{r['eta'] - base['eta']:+.3f} (+- {np.hypot(r['err'], base['err']):.3f})" if base else "-"
-        lines.append(f"| {r['refresh']:g} | {r['wall']:.1f} | {rel} | {r['steps']} | {r['solves']} | "
+        lines.append(f"| {r['refresh']:g} | {r['tolerance']:g} | {r['wall']:.1f} | {rel} | {r['steps']} | {r['solves']} | "
                      f"{r['rejected_error']} | {r['far_field_builds'] / r['steps']:.2f} | {ms:.1f} | "
                      f"{ms / (1e3 * cho):.0f} | {r['eta']:.3f} +- {r['err']:.3f} | {de} |")
     lines += ["", f"cho(6N): one Cholesky of 294 unknowns, {1e3 * cho:.3f} ms in this run; wall s includes the "
@@ -152,7 +157,7 @@ def runs_table(rows, cho: float) -> str:
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--part", nargs="+", default=["staleness", "runs"], choices=["staleness", "runs"])
-    ap.add_argument("--refresh", type=float, nargs="+", default=list(REFRESH))
+    ap.add_argument("--runs", nargs="+", default=list(RUNS), help="refresh or refresh:tolerance per run")
     ap.add_argument("--docs", action="store_true", help="write the tables into docs/accuracy-and-speed.md")
     a = ap.parse_args(argv)
     stamp = (f"(benchmarks/far_refresh.py, {datetime.date.today()}, commit {commit()}, {os.cpu_count()} cores, "
@@ -164,9 +169,9 @@ def main(argv=None):
         if "runs" in a.part:
             cho = cholesky_baseline(294, 50)
             rows = []
-            for r in a.refresh:
-                rows.append(one_run(r, tmp))
-                print(f"# refresh {r:g}: {rows[-1]['wall']:.1f} s", file=sys.stderr, flush=True)
+            for case in a.runs:
+                rows.append(one_run(case, tmp))
+                print(f"# {case}: {rows[-1]['wall']:.1f} s", file=sys.stderr, flush=True)
             cho = min(cho, cholesky_baseline(294, 50))
             publish(stamp, runs_table(rows, cho), "far_refresh_runs", docs=a.docs, page="docs/accuracy-and-speed.md")
 
