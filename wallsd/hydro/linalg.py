@@ -71,16 +71,19 @@ def matmul(A: np.ndarray, B: np.ndarray) -> np.ndarray:
     return out
 
 
-def cholesky_upper(A: np.ndarray, *, tile: int | None = None) -> np.ndarray:
+def cholesky_upper(A: np.ndarray, *, tile: int | None = None, overwrite: bool = False) -> np.ndarray:
     """The upper Cholesky factor U (``A = U^T U``) of a symmetric positive definite A, (n, n).
     Raises numpy.linalg.LinAlgError when A is not positive definite (on the tiled route with
     ``row``, the 1-based row where the factorisation failed). Large matrices
-    (`tiled_for`) are factored tile by tile so that no LAPACK call exceeds `TILE` unknowns."""
+    (`tiled_for`) are factored tile by tile so that no LAPACK call exceeds `TILE` unknowns;
+    ``overwrite``: a Fortran-ordered float A (the caller's, symmetric) is factored in place there
+    (no copy of a large matrix)."""
     n = A.shape[0]
     if not tiled_for(n) and tile is None:
         return sla.cholesky(A, lower=False, check_finite=False)
     nb = int(tile or TILE)
-    U = np.array(A, dtype=float, order="F")
+    inplace = overwrite and A.dtype == np.float64 and A.flags.f_contiguous and A.flags.writeable
+    U = A if inplace else np.array(A, dtype=float, order="F")
     for k0 in range(0, n, nb):
         k1 = min(k0 + nb, n)
         c, info = sla.lapack.dpotrf(U[k0:k1, k0:k1], lower=False, clean=True)

@@ -48,8 +48,8 @@ def _factor_upper(P: np.ndarray) -> tuple[np.ndarray, int]:
     upper triangle is meaningful), or (None, row) with the 1-based row where it failed; tiled by
     `wallsd.hydro.linalg.cholesky_upper` when large."""
     if tiled_for(P.shape[0]):
-        try:
-            return cholesky_upper(P), 0
+        try:  # P symmetric: its transpose is the same matrix, Fortran-ordered, factored in place
+            return cholesky_upper(P.T if P.flags.c_contiguous else P, overwrite=True), 0
         except np.linalg.LinAlgError as e:
             return None, int(getattr(e, "row", 1))
     c, info = sla.lapack.dpotrf(P.T if P.flags.c_contiguous else P, lower=False, clean=False, overwrite_a=True)
@@ -93,8 +93,9 @@ class SchurInverse:
             raise SolverError(f"{what} is not positive definite (Cholesky {where}); {advice}")
         self.Uc = np.array(U[:ms, :ms], order="F")
         self.Y = np.ascontiguousarray(U[:ms, ms:])
-        self.ff = inverse_from_factor(np.array(U[ms:, ms:], order="F"),
-                                      what + " (its force-torque Schur complement)")
+        Us = np.array(U[ms:, ms:], order="F")
+        del U  # (the peak stays M, the gathered copy and these blocks: as the separate calls had it)
+        self.ff = inverse_from_factor(Us, what + " (its force-torque Schur complement)")
 
     def apply(self, x: np.ndarray) -> np.ndarray:
         """``M^-1 x`` for a vector x (n,), in O(n^2)."""
