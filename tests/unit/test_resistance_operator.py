@@ -55,6 +55,9 @@ def test_schur_inverse_is_the_inverse(level, symmetry, rng):
     assert rel(inv.apply(x), ref @ x) < 1e-10
     D = inv.dense()
     assert np.abs(D - D.T).max() <= 1e-13 * np.abs(D).max()
+    if len(s):  # U_c is the stresslet block's clean upper factor (the small route's potrf leaves
+        # its input below the diagonal: cleared)
+        assert np.array_equal(inv.Uc, np.triu(inv.Uc)) and rel(inv.Uc.T @ inv.Uc, M[np.ix_(s, s)]) < 1e-12
 
 
 def test_schur_inverse_refuses_a_matrix_that_is_not_positive_definite(rng):
@@ -88,6 +91,8 @@ def test_schur_inverse_on_the_tiled_route_equals_numpys_inverse(rng, monkeypatch
     inv = SchurInverse(M, f, s, "the test mobility")
     ref = np.linalg.inv(M)
     assert rel(inv.dense(), ref) < 1e-10
+    C = M[np.ix_(s, s)]  # U_c is the stresslet block's clean upper factor
+    assert np.array_equal(inv.Uc, np.triu(inv.Uc)) and rel(inv.Uc.T @ inv.Uc, C) < 1e-12
     x = rng.normal(size=M.shape[0])
     assert rel(inv.apply(x), ref @ x) < 1e-10
     for k, block in ((s[3], "stresslet block"), (f[30], "force-torque Schur complement")):

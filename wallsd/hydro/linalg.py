@@ -238,6 +238,21 @@ def inverse_from_factor(U: np.ndarray, what: str) -> np.ndarray:
 
 
 @njit(cache=True)
+def _clear_lower(A):
+    n = A.shape[0]
+    for j in range(n):  # column by column: contiguous for the Fortran-ordered factors
+        for i in range(j + 1, n):
+            A[i, j] = 0.0
+
+
+def clear_lower(A: np.ndarray) -> np.ndarray:
+    """A with its strict lower triangle set to 0, in place (a clean upper factor from LAPACK's
+    potrf with ``clean=False``); returns A."""
+    _clear_lower(A)
+    return A
+
+
+@njit(cache=True)
 def _mirror_blocks(A, block):
     n = A.shape[0]
     for i0 in range(0, n, block):

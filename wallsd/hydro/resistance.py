@@ -28,7 +28,8 @@ import scipy.linalg as sla
 
 from .._kernels.blocks import block_matvec, block_scatter
 from ..errors import SolverError
-from .linalg import TILE, UNPHYSICAL, cholesky_upper, inverse_from_factor, matmul, spd_inverse, tiled_for
+from .linalg import (TILE, UNPHYSICAL, cholesky_upper, clear_lower, inverse_from_factor, matmul, spd_inverse,
+                     tiled_for)
 
 __all__ = ["SchurInverse", "NearField", "ResistanceOperator"]
 
@@ -91,7 +92,7 @@ class SchurInverse:
             where = (f"of its stresslet block failed, size {ms}" if row <= ms else
                      f"of its force-torque Schur complement failed, size {len(self.f)}")
             raise SolverError(f"{what} is not positive definite (Cholesky {where}); {advice}")
-        self.Uc = np.array(U[:ms, :ms], order="F")
+        self.Uc = clear_lower(np.array(U[:ms, :ms], order="F"))  # a clean triangle, as before
         self.Y = np.ascontiguousarray(U[:ms, ms:])
         Us = np.array(U[ms:, ms:], order="F")
         del U  # (the peak stays M, the gathered copy and these blocks: as the separate calls had it)
