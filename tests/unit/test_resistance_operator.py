@@ -55,8 +55,7 @@ def test_schur_inverse_is_the_inverse(level, symmetry, rng):
     assert rel(inv.apply(x), ref @ x) < 1e-10
     D = inv.dense()
     assert np.abs(D - D.T).max() <= 1e-13 * np.abs(D).max()
-    if len(s):  # U_c is the stresslet block's clean upper factor (the small route's potrf leaves
-        # its input below the diagonal: cleared)
+    if len(s):  # U_c is the stresslet block's clean upper factor
         assert np.array_equal(inv.Uc, np.triu(inv.Uc)) and rel(inv.Uc.T @ inv.Uc, M[np.ix_(s, s)]) < 1e-12
 
 
@@ -76,8 +75,8 @@ def test_schur_inverse_refuses_a_matrix_that_is_not_positive_definite(rng):
 
 
 def test_schur_inverse_on_the_tiled_route_equals_numpys_inverse(rng, monkeypatch):
-    """The BLAS guard's tiled route (one factorisation of M in (s, f) order, tile by tile, and the
-    Schur complement's inverse by column tiles), forced at a small size: the same M^-1 as numpy's
+    """The BLAS guard's tiled route (the stresslet block factored tile by tile, the Schur
+    complement's inverse by column tiles), forced at a small size: the same M^-1 as numpy's
     inverse, and a failure still says which block failed."""
     from wallsd.hydro import linalg
 

@@ -71,26 +71,20 @@ def matmul(A: np.ndarray, B: np.ndarray) -> np.ndarray:
     return out
 
 
-def cholesky_upper(A: np.ndarray, *, tile: int | None = None, overwrite: bool = False) -> np.ndarray:
+def cholesky_upper(A: np.ndarray, *, tile: int | None = None) -> np.ndarray:
     """The upper Cholesky factor U (``A = U^T U``) of a symmetric positive definite A, (n, n).
-    Raises numpy.linalg.LinAlgError when A is not positive definite (on the tiled route with
-    ``row``, the 1-based row where the factorisation failed). Large matrices
-    (`tiled_for`) are factored tile by tile so that no LAPACK call exceeds `TILE` unknowns;
-    ``overwrite``: a Fortran-ordered float A (the caller's, symmetric) is factored in place there
-    (no copy of a large matrix)."""
+    Raises numpy.linalg.LinAlgError when A is not positive definite. Large matrices
+    (`tiled_for`) are factored tile by tile so that no LAPACK call exceeds `TILE` unknowns."""
     n = A.shape[0]
     if not tiled_for(n) and tile is None:
         return sla.cholesky(A, lower=False, check_finite=False)
     nb = int(tile or TILE)
-    inplace = overwrite and A.dtype == np.float64 and A.flags.f_contiguous and A.flags.writeable
-    U = A if inplace else np.array(A, dtype=float, order="F")
+    U = np.array(A, dtype=float, order="F")
     for k0 in range(0, n, nb):
         k1 = min(k0 + nb, n)
         c, info = sla.lapack.dpotrf(U[k0:k1, k0:k1], lower=False, clean=True)
         if info != 0:
-            err = np.linalg.LinAlgError(f"matrix not positive definite (tile at row {k0}, info {info})")
-            err.row = k0 + int(info)  # 1-based, as LAPACK's info
-            raise err
+            raise np.linalg.LinAlgError(f"matrix not positive definite (tile at row {k0}, info {info})")
         U[k0:k1, k0:k1] = c
         U[k1:, k0:k1] = 0.0
         if k1 == n:
@@ -211,45 +205,20 @@ def spd_inverse(A: np.ndarray, what: str, advice: str | None = None) -> np.ndarr
             U = cholesky_upper(A)
         except np.linalg.LinAlgError:
             raise SolverError(f"{what} is not positive definite (Cholesky failed, size {n}); {advice}") from None
-        return inverse_from_factor(U, what)
-    c, info = sla.lapack.dpotrf(A, lower=False, clean=False)
-    if info != 0:
-        raise SolverError(f"{what} is not positive definite (Cholesky failed at row {info}, size {A.shape[0]}); "
-                          f"{advice}")
-    return inverse_from_factor(c, what)
-
-
-def inverse_from_factor(U: np.ndarray, what: str) -> np.ndarray:
-    """``A^-1`` (n, n), symmetric, from the upper Cholesky factor U of A (``A = U^T U``; only the
-    upper triangle of U is read): LAPACK potri, or by column tiles of `TILE` (potrs) when n
-    reaches `SAFE_DENSE_N`."""
-    n = U.shape[0]
-    if tiled_for(n):
         inv = np.empty((n, n))
         for j0 in range(0, n, TILE):
             E = np.zeros((n, min(TILE, n - j0)))
             E[np.arange(j0, j0 + E.shape[1]), np.arange(E.shape[1])] = 1.0
             inv[:, j0:j0 + E.shape[1]] = sla.cho_solve((U, False), E, check_finite=False)
         return 0.5 * (inv + inv.T)
-    inv, info = sla.lapack.dpotri(U, lower=False)
+    c, info = sla.lapack.dpotrf(A, lower=False, clean=False)
+    if info != 0:
+        raise SolverError(f"{what} is not positive definite (Cholesky failed at row {info}, size {A.shape[0]}); "
+                          f"{advice}")
+    inv, info = sla.lapack.dpotri(c, lower=False)
     if info != 0:
         raise SolverError(f"{what}: inversion failed (LAPACK dpotri info {info})")
     return mirror_upper(inv)
-
-
-@njit(cache=True)
-def _clear_lower(A):
-    n = A.shape[0]
-    for j in range(n):  # column by column: contiguous for the Fortran-ordered factors
-        for i in range(j + 1, n):
-            A[i, j] = 0.0
-
-
-def clear_lower(A: np.ndarray) -> np.ndarray:
-    """A with its strict lower triangle set to 0, in place (a clean upper factor from LAPACK's
-    potrf with ``clean=False``); returns A."""
-    _clear_lower(A)
-    return A
 
 
 @njit(cache=True)

@@ -10,15 +10,11 @@ so that ``(M^-1)_ff = S^-1``, ``(M^-1)_fs = -S^-1 Y^T U_c^-T``, ``(M^-1)_sf = -U
 and ``(M^-1)_ss = U_c^-1 (I + Y S^-1 Y^T) U_c^-T`` (the block inverse through the Schur complement
 S; e.g. Golub & Van Loan, Matrix Computations, 4th ed., sec. 3.2.11). A resistance solve needs
 ``R`` densely only on the unknown velocities, which are force-torque entries; every other product
-with ``M^-1`` is a matrix-vector product through ``U_c``, ``Y`` and ``S^-1``. All three come from
-one Cholesky factorisation of M ordered (s, f): ``[[C, B^T], [B, A]] = U^T U`` with
-``U = [[U_c, Y], [0, U_S]]`` and ``U_S^T U_S = S`` (LAPACK's blocked potrf does the triangular
-solve and the Schur update inside one call), then ``S^-1`` from ``U_S`` (potri): n^3/3 + 2 m_f^3/3
-flops (0.42 n^3 for a monolayer, m_f = n/2) against n^3 for potrf + potri of the whole M; the
-separate calls (potrf of C, trsm, the product Y^T Y, potrf + potri of S) took 1.5-2 times as
-long from 1,200 unknowns (measured 2026-12-25, same flops). A solve factors only the force-torque
-block. The factorisation succeeding proves M positive definite (C and its Schur complement S
-are); where it fails says which of the two is not.
+with ``M^-1`` is a matrix-vector product through ``U_c``, ``Y`` and ``S^-1``. The cost of a
+far-field inverse drops from n^3 flops (potrf + potri of the whole M) to about
+``m_s^3/3 + m_s^2 m_f + m_f^2 m_s + m_f^3`` (0.42 n^3 for a monolayer, m_f = m_s = n/2), and a
+solve factors only the force-torque block. Both Cholesky factorisations succeeding proves M
+positive definite (C and its Schur complement S are).
 """
 
 from __future__ import annotations
@@ -28,8 +24,7 @@ import scipy.linalg as sla
 
 from .._kernels.blocks import block_matvec, block_scatter
 from ..errors import SolverError
-from .linalg import (TILE, UNPHYSICAL, cholesky_upper, clear_lower, inverse_from_factor, matmul, spd_inverse,
-                     tiled_for)
+from .linalg import TILE, UNPHYSICAL, cholesky_upper, matmul, spd_inverse, tiled_for
 
 __all__ = ["SchurInverse", "NearField", "ResistanceOperator"]
 
@@ -42,19 +37,6 @@ def _trsm(U: np.ndarray, B: np.ndarray, trans: str) -> np.ndarray:
     for j0 in range(0, B.shape[1], TILE):
         out[:, j0:j0 + TILE] = sla.solve_triangular(U, B[:, j0:j0 + TILE], trans=trans, check_finite=False)
     return out
-
-
-def _factor_upper(P: np.ndarray) -> tuple[np.ndarray, int]:
-    """(U, 0): the upper Cholesky factor of the symmetric P (a fresh array, destroyed; only U's
-    upper triangle is meaningful), or (None, row) with the 1-based row where it failed; tiled by
-    `wallsd.hydro.linalg.cholesky_upper` when large."""
-    if tiled_for(P.shape[0]):
-        try:  # P symmetric: its transpose is the same matrix, Fortran-ordered, factored in place
-            return cholesky_upper(P.T if P.flags.c_contiguous else P, overwrite=True), 0
-        except np.linalg.LinAlgError as e:
-            return None, int(getattr(e, "row", 1))
-    c, info = sla.lapack.dpotrf(P.T if P.flags.c_contiguous else P, lower=False, clean=False, overwrite_a=True)
-    return (c, 0) if info == 0 else (None, int(info))
 
 
 class SchurInverse:
@@ -81,22 +63,15 @@ class SchurInverse:
             self.Uc = self.Y = None
             self.ff = spd_inverse(M if len(self.f) == self.n else M[np.ix_(self.f, self.f)], what, advice)
             return
-        # one Cholesky factorisation of M in the order (s, f): P = [[C, M_sf], [M_fs, A]] = U^T U
-        # with U = [[U_c, Y], [0, U_S]], U_S^T U_S = S (LAPACK's blocked potrf does the triangular
-        # solve and the rank-k update of the Schur form in one call; measured 1.5 x faster than
-        # the separate calls from 1,200 unknowns)
-        ms = len(self.s)
-        order = np.concatenate([self.s, self.f])
-        U, row = _factor_upper(M[np.ix_(order, order)])
-        if row:
-            where = (f"of its stresslet block failed, size {ms}" if row <= ms else
-                     f"of its force-torque Schur complement failed, size {len(self.f)}")
-            raise SolverError(f"{what} is not positive definite (Cholesky {where}); {advice}")
-        self.Uc = clear_lower(np.array(U[:ms, :ms], order="F"))  # a clean triangle, as before
-        self.Y = np.ascontiguousarray(U[:ms, ms:])
-        Us = np.array(U[ms:, ms:], order="F")
-        del U  # (the peak stays M, the gathered copy and these blocks: as the separate calls had it)
-        self.ff = inverse_from_factor(Us, what + " (its force-torque Schur complement)")
+        try:
+            self.Uc = cholesky_upper(M[np.ix_(self.s, self.s)])
+        except np.linalg.LinAlgError:
+            raise SolverError(f"{what} is not positive definite (Cholesky of its stresslet block failed, size "
+                              f"{len(self.s)}); {advice}") from None
+        self.Y = _trsm(self.Uc, M[np.ix_(self.s, self.f)], "T")
+        S = M[np.ix_(self.f, self.f)]
+        S -= matmul(self.Y.T, self.Y)
+        self.ff = spd_inverse(S, what + " (its force-torque Schur complement)", advice)
 
     def apply(self, x: np.ndarray) -> np.ndarray:
         """``M^-1 x`` for a vector x (n,), in O(n^2)."""
