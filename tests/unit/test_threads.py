@@ -142,9 +142,9 @@ def test_the_follower_drops_a_thread_when_a_process_takes_a_core(monkeypatch):
         numba.set_num_threads(n0)
 
 
-def _imported_threads(env: dict) -> list:
-    """[numba's threads, [each BLAS's threads], _threads.current()] in a fresh process that only
-    imported wallsd, with ``env`` added (numba's pool of 2 even on a one-core machine)."""
+def _imported_threads(env: dict) -> tuple:
+    """([numba's threads, [each BLAS's threads], _threads.current()], stderr) of a fresh process
+    that only imported wallsd, with ``env`` added (numba's pool of 2 even on a one-core machine)."""
     code = ("import json, numba, wallsd\nfrom threadpoolctl import threadpool_info\n"
             "print(json.dumps([numba.get_num_threads(), [i['num_threads'] for i in threadpool_info() "
             "if i['user_api'] == 'blas'], wallsd._threads.current()]))")
