@@ -28,13 +28,9 @@ from __future__ import annotations
 
 import argparse
 import datetime
-import json
 import os
-import re
-import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 import wallsd  # noqa: F401  (first, before numpy: OpenBLAS's spin time)
@@ -42,10 +38,10 @@ import numpy as np
 
 from _docs import commit, publish
 from _timing import cholesky_baseline
+from speed_mustshow import ROOT, classic
 from step_cost import run_steps
 from wallsd.experiments.couette import default_scene
 
-WALLSD = str(Path(sys.executable).with_name("wallsd"))
 LAGS = (1, 2, 4, 8)
 STARTS = tuple(range(0, 30, 6))
 RADII = (4.0, 6.0)
@@ -72,8 +68,13 @@ def staleness(tmp: str) -> list[dict]:
     refresh0 = model.far.refresh
     L = float(model.cell.periods[0])
     m = model.dofs.per_sphere
-    n = len(traj[0])
-    build = lambda x: model.far_field_matrix(x, check=False)  # noqa: E731
+    built = {}
+
+    def build(k):  # each configuration's far field once
+        if k not in built:
+            built[k] = model.far_field_matrix(traj[k], check=False)
+        return built[k]
+
     rows = []
     for lag in LAGS:
         for s0 in STARTS:
@@ -81,7 +82,7 @@ def staleness(tmp: str) -> list[dict]:
             d = x - ref
             d[:, 0] -= L * np.round(d[:, 0] / L)
             rel = d - d.mean(axis=0)
-            Mf, Ms = build(x), build(ref)
+            Mf, Ms = build(s0 + lag), build(s0)
             uf, wf = _solve_with(model, Mf, x)
             us, ws = _solve_with(model, Ms, x)
             row = {"lag": lag, "start": s0, "moved": float(np.linalg.norm(rel, axis=1).max()),
@@ -98,7 +99,6 @@ def staleness(tmp: str) -> list[dict]:
                 row[f"wf{rc:g}"] = float(np.abs(wa - wf).max() / np.abs(wf).max())
             rows.append(row)
     model.far.refresh = refresh0
-    assert n == model.n_spheres
     return rows
 
 
@@ -117,24 +117,12 @@ def staleness_table(rows) -> str:
 
 
 def one_run(case: str, tmp: str) -> dict:
-    """The default run with ``case`` = "refresh" or "refresh:tolerance" set."""
-    import h5py
-
+    """The default run with ``case`` = "refresh" or "refresh:tolerance" set (`speed_mustshow.classic`)."""
     refresh, _, tol = case.partition(":")
-    refresh = float(refresh)
-    out = Path(tmp) / f"refresh{refresh:g}.h5"
-    sets = ["--set", f"numerics.far_field_refresh={refresh}"] + (["--set", f"run.tolerance={float(tol)}"] if tol else [])
-    t0 = time.perf_counter()
-    p = subprocess.run([WALLSD, "run", "-o", str(out), "--overwrite", *sets], capture_output=True, text=True, cwd=tmp)
-    wall = time.perf_counter() - t0
-    if p.returncode != 0:
-        raise SystemExit(f"wallsd run failed:\n{(p.stdout + p.stderr)[-3000:]}")
-    text = p.stdout + p.stderr
-    m = re.search(r"eta_r = ([0-9.]+) \+- ([0-9.]+)", text)
-    with h5py.File(out, "r") as h:
-        stats = json.loads(h.attrs["run_stats"])
-    out.unlink()
-    return {"refresh": refresh, "tolerance": float(tol) if tol else 1e-3, "wall": wall, "eta": float(m.group(1)), "err": float(m.group(2)), **stats}
+    sets = (f"numerics.far_field_refresh={float(refresh)}",) + ((f"run.tolerance={float(tol)}",) if tol else ())
+    r = classic(ROOT, Path(tmp), sets=sets)
+    return {"refresh": float(refresh), "tolerance": float(tol) if tol else 1e-3, "wall": r["wall"], "eta": r["eta"],
+            "err": r["err"], **r["stats"]}
 
 
 def runs_table(rows, cho: float) -> str:

@@ -47,13 +47,19 @@ def _env(tree: Path, **extra) -> dict:
     return env
 
 
-def classic(tree: Path, tmp: Path, *, load_after: float | None = None, cache: str | None = None) -> dict:
-    """The default run (`wallsd run`, the classic cell to t = 1000) of ``tree``: wall seconds,
-    steps, eta_r and its error bar, from its own summary lines."""
+def classic(tree: Path, tmp: Path, *, load_after: float | None = None, cache: str | None = None,
+            sets: tuple = ()) -> dict:
+    """The default run (`wallsd run`, the classic cell to t = 1000) of ``tree``, with ``sets``
+    ("TABLE.KEY=VALUE" overrides, `wallsd run --set`): wall seconds, steps, eta_r and its error
+    bar from its own summary lines, and its run file's counters (``stats``: solves, rejections,
+    far-field builds)."""
+    import h5py
+
     out = tmp / f"classic{time.monotonic_ns()}.h5"
     env = _env(tree, **({} if cache is None else {"WALLSD_CACHE_DIR": cache}))
+    extra = [a for kv in sets for a in ("--set", kv)]
     t0 = time.perf_counter()
-    p = subprocess.Popen([WALLSD, "run", "-o", str(out), "--overwrite"], env=env, stdout=subprocess.PIPE,
+    p = subprocess.Popen([WALLSD, "run", "-o", str(out), "--overwrite", *extra], env=env, stdout=subprocess.PIPE,
                          stderr=subprocess.STDOUT, text=True, cwd=tmp)
     burner = None
     if load_after is not None:
@@ -67,8 +73,11 @@ def classic(tree: Path, tmp: Path, *, load_after: float | None = None, cache: st
     steps = int(re.search(r"done, (\d+) steps", text).group(1))
     m = re.search(r"eta_r = ([0-9.]+) \+- ([0-9.]+)", text)
     follow = len(re.findall(r"the load changed", text))
+    with h5py.File(out, "r") as h:
+        stats = json.loads(h.attrs["run_stats"])
     out.unlink(missing_ok=True)
-    return {"wall": wall, "steps": steps, "eta": float(m.group(1)), "err": float(m.group(2)), "changes": follow}
+    return {"wall": wall, "steps": steps, "eta": float(m.group(1)), "err": float(m.group(2)), "changes": follow,
+            "stats": stats}
 
 
 def steps(tree: Path, tmp: Path, *, load: bool) -> dict:

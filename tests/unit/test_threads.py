@@ -1,6 +1,8 @@
 """The thread count of a run (wallsd/_threads.py): chosen from the cores other processes leave
 free, overridable by WALLSD_THREADS, and results of the numba kernels independent of it."""
 
+import json
+import os
 import subprocess
 import sys
 import time
@@ -92,8 +94,6 @@ def test_the_follower_counts_the_other_processes_and_sets_numbas_threads(monkeyp
     """`Follower.poll` from two samples of /proc/stat and the process's own CPU time: the cores the
     others kept busy, the threads they leave free (between 1 and the run's count), numba set to
     them; nothing before `interval` has passed; inactive with WALLSD_THREADS or a count of 1."""
-    import os
-
     import numba
 
     monkeypatch.setattr(_threads, "cores", lambda: 2)
@@ -148,9 +148,6 @@ def _imported_threads(env: dict) -> tuple:
     code = ("import json, numba, wallsd\nfrom threadpoolctl import threadpool_info\n"
             "print(json.dumps([numba.get_num_threads(), [i['num_threads'] for i in threadpool_info() "
             "if i['user_api'] == 'blas'], wallsd._threads.current()]))")
-    import json
-    import os
-
     full = {k: v for k, v in os.environ.items() if k != "WALLSD_THREADS"}
     full.update({"NUMBA_NUM_THREADS": "2", "OPENBLAS_NUM_THREADS": "2", **env})
     p = subprocess.run([sys.executable, "-c", code], env=full, capture_output=True, text=True, timeout=120)
